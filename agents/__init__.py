@@ -1,0 +1,1 @@
+"""Agent plugins: one module per agent family; importing this package registers them."""

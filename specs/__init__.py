@@ -1,0 +1,1 @@
+"""Shipped experiment specs, installed as `symrl.spec_files` so `symrl run NAME` works anywhere."""

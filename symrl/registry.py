@@ -1,0 +1,80 @@
+"""Name → plugin lookup for tasks and agents.
+
+A plugin module calls `register_task` / `register_agent` at import time with a frozen
+dataclass describing its parameters (validated from the spec) and a factory.  The shipped
+plugins live in `symrl.tasks` and `symrl.agents`; third-party packages add theirs through the
+entry-point groups `symrl.tasks` and `symrl.agents`.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+from dataclasses import dataclass
+from importlib.metadata import entry_points
+from typing import Any, Callable
+
+from symrl.errors import SpecError
+from symrl.naming import closest
+
+
+@dataclass(frozen=True)
+class Plugin:
+    name: str
+    config: type          # a frozen dataclass; its fields are the spec's `params`
+    factory: Callable[..., Any]
+    doc: str = ""
+
+
+_TASKS: dict[str, Plugin] = {}
+_AGENTS: dict[str, Plugin] = {}
+_LOADED = False
+
+
+def register_task(name: str, config: type, factory: Callable[[Any], Any], doc: str = "") -> None:
+    """factory(config) -> symrl.api.Task."""
+    _TASKS[name] = Plugin(name, config, factory, doc)
+
+
+def register_agent(name: str, config: type, factory: Callable[[Any, Any], Any],
+                   doc: str = "") -> None:
+    """factory(config, spaces: symrl.api.Spaces) -> symrl.api.Agent."""
+    _AGENTS[name] = Plugin(name, config, factory, doc)
+
+
+def _load_plugins() -> None:
+    global _LOADED
+    if _LOADED:
+        return
+    _LOADED = True
+    for package in ("symrl.tasks", "symrl.agents"):
+        pkg = importlib.import_module(package)
+        for info in pkgutil.iter_modules(pkg.__path__):
+            importlib.import_module(f"{package}.{info.name}")
+        for ep in entry_points(group=package):
+            ep.load()
+
+
+def tasks() -> dict[str, Plugin]:
+    _load_plugins()
+    return dict(_TASKS)
+
+
+def agents() -> dict[str, Plugin]:
+    _load_plugins()
+    return dict(_AGENTS)
+
+
+def get_task(name: str, where: str = "task.name") -> Plugin:
+    return _get(tasks(), name, where, "task")
+
+
+def get_agent(name: str, where: str = "agent.name") -> Plugin:
+    return _get(agents(), name, where, "agent")
+
+
+def _get(table: dict[str, Plugin], name: str, where: str, what: str) -> Plugin:
+    if name not in table:
+        raise SpecError(f"{where}: unknown {what} {name!r}{closest(name, table)} "
+                        f"(expected one of {', '.join(sorted(table)) or 'none registered'})")
+    return table[name]

@@ -1,0 +1,1 @@
+"""Task plugins: one folder per task; importing this package registers them."""
