@@ -129,6 +129,9 @@ def _parse_entry(value: Any, where: str) -> sp.Expr:
         expr = sp.sympify(value) if isinstance(value, int) else parse_expr(
             value, local_dict=dict(_PARSE_NAMES), global_dict={"__builtins__": {}, **_PARSE_NAMES,
                                                                "Integer": sp.Integer, "Float": sp.Float})
+    except NameError:
+        raise GroupError(f"{where}: unknown name in {value!r} (allowed: numbers, "
+                         f"{', '.join(sorted(_PARSE_NAMES))})") from None
     except Exception as exc:  # sympy raises many types for bad syntax
         raise GroupError(f"{where}: cannot parse {value!r} ({type(exc).__name__})") from None
     if not isinstance(expr, sp.Expr) or expr.free_symbols or not expr.is_real:
@@ -201,8 +204,8 @@ def group_from_generators(name: str, generators: Sequence[sp.Matrix], source: st
                     exact.append(sp.ImmutableMatrix((exact[i] * g).applyfunc(sp.expand)))
                     floats.append(prod)
                 elif not _exactly_equal(exact[i] * g, exact[k]):
-                    raise GroupError(f"{source}: products agree to 1e-9 but differ exactly; "
-                                     "generators are numerically too close to an infinite group")
+                    raise GroupError(f"{source}: not finite (two products agree to 1e-9 but differ exactly: "
+                                     "the generators generate an infinite group)")
         frontier = nxt
     mats = np.stack(floats)
     cayley = np.empty((len(mats), len(mats)), dtype=np.int32)

@@ -1,0 +1,27 @@
+"""`symrl check`: a spec is valid, its representations are homomorphisms, its group a symmetry."""
+
+from __future__ import annotations
+
+from symrl import registry
+from symrl.api import Spaces
+from symrl.errors import SymmetryError
+from symrl.reps import is_homomorphism
+from symrl.spec import Spec
+
+
+def check_spec(spec: Spec) -> list[str]:
+    """Raise a SymrlError on the first problem; return the report lines otherwise."""
+    task = registry.get_task(spec.task.name).factory(spec.task.params)
+    group = spec.group
+    spaces = Spaces.build(task.obs_layout, task.action_layout, group)
+    for what, rho in (("observation", spaces.rho_obs), ("action", spaces.rho_act)):
+        if not is_homomorphism(rho, group):
+            raise SymmetryError(f"{spec.source}: the {what} representation of {group.name} is not "
+                                "a homomorphism")
+    task.check_symmetry(group)
+    return [f"{spec.source}: ok",
+            f"task {spec.task.name}: observation {spaces.obs_dim}-D "
+            f"({', '.join(f'{f.name}:{f.kind}' for f in task.obs_layout.fields)}), "
+            f"action {spaces.action_dim}-D",
+            f"group {group.name}: order {group.order}, proven a symmetry of the task",
+            f"agent {spec.agent.name}, profile {spec.profile}, {spec.train.env_steps} env steps"]

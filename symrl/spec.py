@@ -1,0 +1,216 @@
+"""Experiment specs: YAML with sections task, group, agent, train, eval and an optional profile.
+
+`load_spec` reads a file with `yaml.safe_load`, applies the profile and `--set` overrides, and
+validates everything into frozen objects; any problem is a SpecError naming the file, the dotted
+key and what was expected.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any, Sequence
+
+import yaml
+
+from symrl import registry
+from symrl.config import build, to_plain
+from symrl.errors import GroupError, SpecError
+from symrl.groups import FiniteGroup, group_from_mapping, load_group
+from symrl.naming import closest
+from symrl.profiles import PROFILES
+
+SECTIONS = ("task", "group", "agent", "train", "eval", "profile", "description")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """The training protocol (paper defaults).  Demo steps do not count toward env_steps."""
+
+    seed: int = field(default=0, metadata={"min": 0})
+    env_steps: int = field(default=100_000, metadata={"min": 1})
+    demos: int = field(default=100, metadata={"min": 0})
+    demo_dir: str | None = None
+    warmup_steps: int = field(default=0, metadata={"min": 0})
+    updates_per_step: float = field(default=1.0, metadata={"gt": 0.0})
+    eval_every: int = field(default=1000, metadata={"min": 1})
+    checkpoint_every: int = field(default=1000, metadata={"min": 1})
+    buffer_episodes: int = field(default=2000, metadata={"min": 1})
+    explore_deterministic: bool = False
+
+
+@dataclass(frozen=True)
+class EvalConfig:
+    episodes: int = field(default=10, metadata={"min": 1})
+    seed_offset: int = field(default=10_000, metadata={"min": 1})
+
+
+@dataclass(frozen=True)
+class PluginSection:
+    name: str
+    params: Any
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A fully resolved experiment: every name looked up, every value validated."""
+
+    source: str
+    name: str
+    task: PluginSection
+    group: FiniteGroup
+    group_decl: Any
+    agent: PluginSection
+    train: TrainConfig
+    eval: EvalConfig
+    profile: str
+    description: str = ""
+
+    def resolved(self) -> dict[str, Any]:
+        """The plain-data form written to a run directory (and compared on resume)."""
+        return {"task": {"name": self.task.name, "params": to_plain(self.task.params)},
+                "group": self.group_decl,
+                "agent": {"name": self.agent.name, "params": to_plain(self.agent.params)},
+                "train": to_plain(self.train), "eval": to_plain(self.eval),
+                "profile": self.profile}
+
+    def replace(self, **changes: Any) -> "Spec":
+        return dataclasses.replace(self, **changes)
+
+
+def find_spec_file(name_or_path: str) -> Path:
+    """A path as given, or the name of a shipped spec ('square_FxyR4')."""
+    path = Path(name_or_path)
+    if path.exists():
+        return path
+    shipped = Path(str(resources.files("symrl.spec_files")))
+    candidate = shipped / (path.name if path.suffix else f"{path.name}.yaml")
+    if candidate.exists():
+        return candidate
+    names = sorted(p.stem for p in shipped.glob("*.yaml"))
+    raise SpecError(f"{name_or_path}: no such spec file{closest(path.stem, names)} "
+                    f"(shipped: {', '.join(names)})")
+
+
+def load_spec(name_or_path: str, overrides: Sequence[str] = (), profile: str | None = None,
+              agent: str | None = None) -> Spec:
+    """Read, override and validate a spec.  overrides: 'dotted.key=value' strings (YAML values)."""
+    path = find_spec_file(name_or_path)
+    source = str(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise SpecError(f"{source}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    return spec_from_data(data, source, overrides, profile, agent, name=path.stem)
+
+
+def spec_from_data(data: Any, source: str, overrides: Sequence[str] = (),
+                   profile: str | None = None, agent: str | None = None,
+                   name: str = "spec") -> Spec:
+    if not isinstance(data, dict):
+        raise SpecError(f"{source}: expected a mapping with sections {', '.join(SECTIONS[:5])}")
+    data = copy.deepcopy(data)
+    for key in data:
+        if key not in SECTIONS:
+            raise SpecError(f"{source}: {key}: unknown section{closest(str(key), SECTIONS)} "
+                            f"(expected one of {', '.join(SECTIONS)})")
+    for key in ("task", "group", "agent"):
+        if key not in data:
+            raise SpecError(f"{source}: {key}: missing section")
+    if agent is not None:
+        data["agent"] = {"name": agent}
+    profile_name = profile or data.get("profile") or "paper"
+    if not isinstance(profile_name, str) or profile_name not in PROFILES:
+        raise SpecError(f"{source}: profile: unknown profile {profile_name!r}"
+                        f"{closest(str(profile_name), PROFILES)} (expected one of {', '.join(PROFILES)})")
+    data["profile"] = profile_name
+
+    parsed = [_parse_override(item) for item in overrides]
+    probe = copy.deepcopy(data)
+    for dotted, value in parsed:  # --set may rename the plugins: look them up after it
+        _set(probe, dotted, value, source)
+    task_plugin = _plugin(probe, "task", source, registry.get_task)
+    agent_plugin = _plugin(probe, "agent", source, registry.get_agent)
+    for dotted, value in PROFILES[profile_name].items():
+        if dotted.startswith("agent.params.") and not _has_field(agent_plugin.config, dotted[13:]):
+            continue
+        _set(data, dotted, value, source)
+    for dotted, value in parsed:
+        _set(data, dotted, value, source)
+    frozen_over = frozenset(dotted for dotted, _ in parsed)
+
+    def section(key: str, cls: type) -> Any:
+        return build(cls, data.get(key), key, source, frozen_over)
+
+    task_params = _params(data, "task", task_plugin.config, source, frozen_over)
+    agent_params = _params(data, "agent", agent_plugin.config, source, frozen_over)
+    group, decl = resolve_group(data["group"], source)
+    return Spec(source=source, name=name, task=PluginSection(task_plugin.name, task_params),
+                group=group, group_decl=decl,
+                agent=PluginSection(agent_plugin.name, agent_params),
+                train=section("train", TrainConfig), eval=section("eval", EvalConfig),
+                profile=profile_name, description=str(data.get("description", "")))
+
+
+def resolve_group(decl: Any, source: str) -> tuple[FiniteGroup, Any]:
+    """A group named ('FxyR4', 'Fxy*R4', 'D4', a .yaml path) or written inline {name, generators}."""
+    try:
+        if isinstance(decl, str):
+            return load_group(decl), decl
+        if isinstance(decl, dict):
+            return group_from_mapping(decl, f"{source}: group"), decl
+    except GroupError as exc:
+        message = str(exc)
+        raise SpecError(message if message.startswith(source) else f"{source}: group: {message}") from None
+    raise SpecError(f"{source}: group: expected a group name or a mapping with name and generators, "
+                    f"got {decl!r}")
+
+
+def _plugin(data: dict, key: str, source: str, lookup: Any) -> registry.Plugin:
+    section = data[key]
+    if not isinstance(section, dict) or not isinstance(section.get("name"), str):
+        raise SpecError(f"{source}: {key}.name: expected the {key} plugin's name")
+    extra = sorted(set(section) - {"name", "params"})
+    if extra:
+        raise SpecError(f"{source}: {key}.{extra[0]}: unknown key (expected name, params)")
+    try:
+        return lookup(section["name"], f"{key}.name")
+    except SpecError as exc:
+        raise SpecError(f"{source}: {exc}") from None
+
+
+def _params(data: dict, key: str, cls: type, source: str, overridden: frozenset[str]) -> Any:
+    return build(cls, data[key].get("params"), f"{key}.params", source, overridden)
+
+
+def _parse_override(item: str) -> tuple[str, Any]:
+    dotted, sep, text = item.partition("=")
+    if not sep or not dotted:
+        raise SpecError(f"--set {item}: expected KEY=VALUE with a dotted key, e.g. train.env_steps=2000")
+    try:
+        return dotted, yaml.safe_load(text)
+    except yaml.YAMLError:
+        raise SpecError(f"--set {item}: the value is not valid YAML") from None
+
+
+def _has_field(cls: type, dotted: str) -> bool:
+    return any(f.name == dotted for f in dataclasses.fields(cls))
+
+
+def _set(data: dict, dotted: str, value: Any, source: str) -> None:
+    parts = dotted.split(".")
+    if parts[0] not in SECTIONS:
+        raise SpecError(f"{source}: {dotted}: unknown section{closest(parts[0], SECTIONS)} "
+                        f"(expected one of {', '.join(SECTIONS)})")
+    node = data
+    for i, part in enumerate(parts[:-1]):
+        child = node.get(part)
+        if child is None:
+            child = node[part] = {}
+        if not isinstance(child, dict):
+            raise SpecError(f"{source}: {'.'.join(parts[:i + 1])}: is not a mapping, cannot set {dotted}")
+        node = child
+    node[parts[-1]] = value
