@@ -1,0 +1,311 @@
+"""The networks of every agent, written once over feature types (`symrl.equivariant`).
+
+Every layer is an `EquiLinear` between feature types.  With the trivial group the types are
+plain vectors and the layers are ordinary dense layers (SAC, RSAC); with the task's group the
+same code builds RSAC-Equi: hidden features in the regular representation, pointwise
+nonlinearities (they commute with permutation matrices), an equivariant recurrent cell whose
+gates are regular features, Q invariant, the actor mean in ρ_act and a log-std tied to what
+ρ_act allows.
+
+The recurrent cell hoists its input projection out of the time loop (one matmul over every
+step), so the scan body is one fused-gate matmul h·W_h plus elementwise gates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable, NamedTuple
+
+import haiku as hk
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from symrl.api import Spaces
+from symrl.equivariant import FeatureType, block_bases, equivariant_basis, \
+    invariant_diagonal_basis, trivial_rep
+
+LOG_STD_MIN, LOG_STD_MAX = -20.0, 2.0
+OUTPUT_SCALE = 1e-3          # small last layers (rlkit-style): near-zero initial Q and mean
+
+
+@dataclass(frozen=True, eq=False)
+class NetTypes:
+    """The feature types networks are built from, for one group (trivial for plain nets)."""
+
+    obs: FeatureType
+    act: FeatureType
+    regular: np.ndarray            # (|G|, |G|, |G|)
+    log_std_basis: np.ndarray      # (k, act_dim): the log-stds an equivariant Gaussian may have
+
+    @property
+    def order(self) -> int:
+        return self.regular.shape[0]
+
+    def hidden(self, channels: int) -> FeatureType:
+        """`channels` hidden units as channels // |G| copies of the regular representation."""
+        return self.obs.like(self.regular, max(channels // self.order, 1))
+
+    def invariant(self, n: int) -> FeatureType:
+        return self.obs.like(trivial_rep(self.order), n)
+
+
+def plain_types(obs_dim: int, act_dim: int) -> NetTypes:
+    """Types for unconstrained networks: the trivial group."""
+    one = (0,)
+    return NetTypes(FeatureType(((np.eye(obs_dim)[None], 1),), one),
+                    FeatureType(((np.eye(act_dim)[None], 1),), one),
+                    np.ones((1, 1, 1)), np.eye(act_dim))
+
+
+def group_types(spaces: Spaces) -> NetTypes:
+    """Types for equivariant networks on the task's group."""
+    gens = tuple(spaces.group.generators)
+    return NetTypes(FeatureType(((np.asarray(spaces.rho_obs), 1),), gens),
+                    FeatureType(((np.asarray(spaces.rho_act), 1),), gens),
+                    np.asarray(spaces.regular),
+                    invariant_diagonal_basis(np.asarray(spaces.rho_act), gens))
+
+
+class EquiLinear(hk.Module):
+    """x ↦ x·W + b with W an equivariant map fin → fout and b an invariant vector of fout.
+
+    W is assembled from per-block coefficients c (m_out, m_in, k) and the solved basis
+    (k, d_out, d_in); the variance of W's entries is scale²/fin.dim, like a LeCun-normal layer.
+    """
+
+    def __init__(self, fin: FeatureType, fout: FeatureType, bias: bool = True,
+                 scale: float = 1.0, name: str | None = None):
+        super().__init__(name=name)
+        self.fin, self.fout, self.use_bias, self.scale = fin, fout, bias, scale
+
+    def weight(self) -> jax.Array:
+        rows = []
+        for i, ((rout, mout), bases) in enumerate(zip(self.fout.blocks, block_bases(self.fin, self.fout))):
+            cols = []
+            for j, ((rin, min_), basis) in enumerate(zip(self.fin.blocks, bases)):
+                d_out, d_in = rout.shape[-1], rin.shape[-1]
+                if basis.shape[0] == 0:
+                    cols.append(jnp.zeros((mout * d_out, min_ * d_in)))
+                    continue
+                std = self.scale * np.sqrt(d_out * d_in / (basis.shape[0] * self.fin.dim))
+                c = hk.get_parameter(f"w{i}_{j}", (mout, min_, basis.shape[0]),
+                                     init=hk.initializers.RandomNormal(std))
+                w = jnp.einsum("abk,kij->aibj", c, jnp.asarray(basis, c.dtype))
+                cols.append(w.reshape(mout * d_out, min_ * d_in))
+            rows.append(jnp.concatenate(cols, axis=1))
+        return jnp.concatenate(rows, axis=0).T                      # (fin.dim, fout.dim)
+
+    def bias(self) -> jax.Array:
+        parts = []
+        for i, (rout, mout) in enumerate(self.fout.blocks):
+            basis = equivariant_basis(trivial_rep(rout.shape[0]), rout, self.fin.generators)[..., 0]
+            if basis.shape[0] == 0:
+                parts.append(jnp.zeros((mout * rout.shape[-1],)))
+                continue
+            c = hk.get_parameter(f"b{i}", (mout, basis.shape[0]), init=jnp.zeros)
+            parts.append((c @ jnp.asarray(basis, c.dtype)).reshape(-1))
+        return jnp.concatenate(parts)
+
+    def __call__(self, x: jax.Array) -> jax.Array:
+        y = x @ self.weight()
+        return y + self.bias() if self.use_bias else y
+
+
+class MLP(hk.Module):
+    """ReLU layers between regular-feature types, then a linear output layer."""
+
+    def __init__(self, types: NetTypes, fin: FeatureType, sizes: tuple[int, ...],
+                 fout: FeatureType, name: str | None = None):
+        super().__init__(name=name)
+        self.layers = []
+        for n in sizes:
+            fh = types.hidden(n)
+            self.layers.append(EquiLinear(fin, fh))
+            fin = fh
+        self.out = EquiLinear(fin, fout, scale=OUTPUT_SCALE)
+
+    def __call__(self, x: jax.Array) -> jax.Array:
+        for layer in self.layers:
+            x = jax.nn.relu(layer(x))
+        return self.out(x)
+
+
+# ------------------------------------------------------------------ recurrent core
+
+def _lstm_step(carry, xw_t, w_h):
+    h, c = carry
+    i, f, g, o = jnp.split(xw_t + h @ w_h, 4, axis=-1)
+    c = jax.nn.sigmoid(f) * c + jax.nn.sigmoid(i) * jnp.tanh(g)
+    h = jax.nn.sigmoid(o) * jnp.tanh(c)
+    return (h, c), h
+
+
+def _gru_step(carry, xw_t, w_h, b_h):
+    (h,) = carry
+    xz, xr, xn = jnp.split(xw_t, 3, axis=-1)
+    hz, hr, hn = jnp.split(h @ w_h + b_h, 3, axis=-1)
+    z, r = jax.nn.sigmoid(xz + hz), jax.nn.sigmoid(xr + hr)
+    h = (1.0 - z) * jnp.tanh(xn + r * hn) + z * h
+    return (h,), h
+
+
+class RecurrentCore(hk.Module):
+    """LSTM or GRU over (B, T, d_in) with gates in `hidden`'s type; carry is a tuple of (B, H)."""
+
+    def __init__(self, kind: str, fin: FeatureType, hidden: FeatureType, name: str | None = None):
+        super().__init__(name=name)
+        self.kind, self.hidden = kind, hidden
+        n_gates = 4 if kind == "lstm" else 3
+        gates = FeatureType(hidden.blocks * n_gates, hidden.generators)
+        self.input = EquiLinear(fin, gates, name="input")
+        self.recurrent = EquiLinear(hidden, gates, bias=kind == "gru", name="recurrent")
+
+    def initial_state(self, batch: int) -> tuple[jax.Array, ...]:
+        zeros = jnp.zeros((batch, self.hidden.dim))
+        return (zeros, zeros) if self.kind == "lstm" else (zeros,)
+
+    def __call__(self, x: jax.Array, carry: tuple[jax.Array, ...] | None
+                 ) -> tuple[jax.Array, tuple[jax.Array, ...]]:
+        if carry is None:
+            carry = self.initial_state(x.shape[0])
+        xw = jnp.swapaxes(self.input(x), 0, 1)           # time-major, all steps in one matmul
+        w_h = self.recurrent.weight()
+        if self.kind == "lstm":
+            step = lambda c, x_t: _lstm_step(c, x_t, w_h)
+        else:
+            b_h = self.recurrent.bias()
+            step = lambda c, x_t: _gru_step(c, x_t, w_h, b_h)
+        carry, hs = jax.lax.scan(step, carry, xw)
+        return jnp.swapaxes(hs, 0, 1), carry
+
+
+class HistoryEncoder(hk.Module):
+    """Per step concat(ReLU(embed(prev action)), ReLU(embed(obs))) → recurrent core."""
+
+    def __init__(self, types: NetTypes, obs_embed: int, action_embed: int, rnn: str,
+                 rnn_hidden: int, name: str | None = None):
+        super().__init__(name=name)
+        fo, fa = types.hidden(obs_embed), types.hidden(action_embed)
+        self.embed_obs = EquiLinear(types.obs, fo, name="embed_obs")
+        self.embed_act = EquiLinear(types.act, fa, name="embed_action")
+        self.core = RecurrentCore(rnn, fa + fo, types.hidden(rnn_hidden), name="core")
+
+    def __call__(self, obs: jax.Array, prev_action: jax.Array, carry: Any):
+        x = jnp.concatenate([jax.nn.relu(self.embed_act(prev_action)),
+                             jax.nn.relu(self.embed_obs(obs))], axis=-1)
+        return self.core(x, carry)
+
+
+class PolicyHead(hk.Module):
+    """(encoding, obs) → pre-squash Gaussian (mean in ρ_act, invariant log-std)."""
+
+    def __init__(self, types: NetTypes, f_encoding: FeatureType | None, shortcut: int,
+                 sizes: tuple[int, ...], name: str | None = None):
+        super().__init__(name=name)
+        self.shortcut = EquiLinear(types.obs, types.hidden(shortcut), name="shortcut") \
+            if f_encoding is not None else None
+        fin = types.obs if f_encoding is None else f_encoding + types.hidden(shortcut)
+        self.basis = types.log_std_basis
+        fout = types.act + types.invariant(self.basis.shape[0])
+        self.mlp = MLP(types, fin, sizes, fout, name="mlp")
+        self.act_dim = types.act.dim
+
+    def __call__(self, z: jax.Array | None, obs: jax.Array) -> tuple[jax.Array, jax.Array]:
+        x = obs if self.shortcut is None else jnp.concatenate(
+            [z, jax.nn.relu(self.shortcut(obs))], axis=-1)
+        out = self.mlp(x)
+        mean, coeff = out[..., :self.act_dim], out[..., self.act_dim:]
+        log_std = coeff @ jnp.asarray(self.basis, coeff.dtype)
+        return mean, jnp.clip(log_std, LOG_STD_MIN, LOG_STD_MAX)
+
+
+class TwinQHead(hk.Module):
+    """(encoding, obs, action) → (Q1, Q2), both invariant."""
+
+    def __init__(self, types: NetTypes, f_encoding: FeatureType | None, shortcut: int,
+                 sizes: tuple[int, ...], name: str | None = None):
+        super().__init__(name=name)
+        f_oa = types.obs + types.act
+        self.shortcut = EquiLinear(f_oa, types.hidden(shortcut), name="shortcut") \
+            if f_encoding is not None else None
+        fin = f_oa if f_encoding is None else f_encoding + types.hidden(shortcut)
+        self.q1 = MLP(types, fin, sizes, types.invariant(1), name="q1")
+        self.q2 = MLP(types, fin, sizes, types.invariant(1), name="q2")
+
+    def __call__(self, z: jax.Array | None, obs: jax.Array, action: jax.Array):
+        x = jnp.concatenate([obs, action], axis=-1)
+        if self.shortcut is not None:
+            x = jnp.concatenate([z, jax.nn.relu(self.shortcut(x))], axis=-1)
+        return self.q1(x)[..., 0], self.q2(x)[..., 0]
+
+
+class Networks(NamedTuple):
+    """Pure functions of one network family, as the learner uses them.
+
+    actor_encode(params, obs (N,T,do), prev_action (N,T,da), carry|None) -> (z, carry)
+    actor_head(params, z, obs) -> (mean, log_std)
+    critic_encode(params, obs, prev_action, carry|None) -> (z, carry)
+    critic_q(params, z, obs, action) -> (q1, q2)
+    init_actor(rng, obs, prev) / init_critic(rng, obs, prev, action) -> params
+    initial_carry() -> the actor's carry for one acting episode
+    """
+
+    actor_encode: Callable
+    actor_head: Callable
+    critic_encode: Callable
+    critic_q: Callable
+    init_actor: Callable
+    init_critic: Callable
+    initial_carry: Callable
+
+
+def build_networks(types: NetTypes, sizes: tuple[int, ...], recurrent: dict | None) -> Networks:
+    """Actor and critic as pure functions.  recurrent=None: Markov MLPs on the observation
+    (the encoding is the observation itself); else dict(obs_embed, action_embed, rnn, rnn_hidden)."""
+
+    def encoder(name: str):
+        if recurrent is None:
+            return lambda obs, prev, carry: (obs, ())   # unused by the Markov heads
+        return HistoryEncoder(types, recurrent["obs_embed"], recurrent["action_embed"],
+                              recurrent["rnn"], recurrent["rnn_hidden"], name=name)
+
+    f_enc = None if recurrent is None else types.hidden(recurrent["rnn_hidden"])
+    short_pi = 0 if recurrent is None else recurrent["obs_embed"]
+    short_q = 0 if recurrent is None else recurrent["obs_embed"] + recurrent["action_embed"]
+
+    @hk.multi_transform
+    def actor():
+        enc = encoder("encoder")
+        head = PolicyHead(types, f_enc, short_pi, sizes, name="policy")
+
+        def init(obs, prev):
+            z, _ = enc(obs, prev, None)
+            return head(z, obs)
+        return init, (enc, head)
+
+    @hk.multi_transform
+    def critic():
+        enc = encoder("encoder")
+        head = TwinQHead(types, f_enc, short_q, sizes, name="q")
+
+        def init(obs, prev, action):
+            z, _ = enc(obs, prev, None)
+            return head(z, obs, action)
+        return init, (enc, head)
+
+    def carry0():
+        if recurrent is None:
+            return ()
+        h = types.hidden(recurrent["rnn_hidden"]).dim
+        zeros = jnp.zeros((1, h))
+        return (zeros, zeros) if recurrent["rnn"] == "lstm" else (zeros,)
+
+    a_enc, a_head = actor.apply
+    c_enc, c_q = critic.apply
+    return Networks(
+        actor_encode=lambda p, obs, prev, carry: a_enc(p, None, obs, prev, carry),
+        actor_head=lambda p, z, obs: a_head(p, None, z, obs),
+        critic_encode=lambda p, obs, prev, carry: c_enc(p, None, obs, prev, carry),
+        critic_q=lambda p, z, obs, act: c_q(p, None, z, obs, act),
+        init_actor=actor.init, init_critic=critic.init, initial_carry=carry0)
