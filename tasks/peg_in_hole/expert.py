@@ -1,0 +1,78 @@
+"""A privileged scripted demonstrator that moves like the paper's human operator.
+
+It reads the true peg pose, the flange target and the F/T wrench, and acts only through the
+normal action interface.  Phases: approach (descend towards a random touch point between the
+start and the hole), slide on the surface towards the hole with a light contact force, insert
+(push down, wiggle up when jammed).  Speeds, touch point and pauses (all-zero actions, ~30 % of
+the human demo steps) are randomised per episode, so episodes differ; 'fast' drops the pauses
+and moves at full speed.
+"""
+
+from __future__ import annotations
+
+import dm_env
+import numpy as np
+
+from symrl.tasks.peg_in_hole import task as tsk
+
+PRESS_FORCE_N = 1.0           # target contact force while sliding (light: friction tilts the peg)
+LEAD_M = 0.01                 # while sliding the flange leads the peg end by at most this
+JAM_FORCE_N = 15.0            # pushing this hard without progress: back off
+DROPPED_M = 0.003             # peg end this far below the surface: it is in the hole
+ACTION_NOISE = 0.03
+
+
+class ScriptedExpert:
+    """policy(env) -> action; call it after every time step (it restarts on a new episode)."""
+
+    def __init__(self, rng: np.random.Generator, style: str = "human") -> None:
+        self._rng = rng
+        self._fast = style == "fast"
+        self._phase = "approach"
+
+    def _new_episode(self, start_xy: np.ndarray, hole_radius: float) -> None:
+        rng = self._rng
+        self._phase = "approach"
+        self._pause = 0.0 if self._fast else rng.uniform(0.2, 0.32)
+        self._v_down = 1.0 if self._fast else rng.uniform(0.35, 0.55)
+        self._v_slide = 0.5 if self._fast else rng.uniform(0.2, 0.3)
+        self._v_insert = 0.8 if self._fast else rng.uniform(0.25, 0.4)
+        # Touch the plate between the start and the hole, with the peg end just outside the rim.
+        direction = start_xy / max(float(np.linalg.norm(start_xy)), 1e-9)
+        reach = max(float(np.linalg.norm(start_xy)) * rng.uniform(0.4, 0.9), hole_radius + 0.004)
+        self._touch = direction * reach + rng.normal(0.0, 0.003, 2)
+
+    def __call__(self, env: dm_env.Environment) -> np.ndarray:
+        physics = env.physics
+        end = physics.site_pos("peg_end")
+        force, _ = physics.wrench_hole()
+        target = physics.data.ctrl[:3]
+        if physics.data.time < 1e-9:
+            self._new_episode(end[:2], env.task.hole_circumradius)
+        if self._rng.uniform() < self._pause:
+            return np.zeros(3)
+        touching = physics.data.ncon > 0   # privileged: MuJoCo's active contacts
+        if self._phase == "approach" and (touching or end[2] < DROPPED_M):
+            self._phase = "slide"
+        if end[2] < -DROPPED_M:
+            self._phase = "insert"
+        if self._phase == "approach":
+            a_xy = (self._touch - end[:2]) / tsk.ACTION_STEP_M
+            a_z = (-0.005 - end[2]) / tsk.ACTION_STEP_M
+            a = np.array([*_cap(a_xy, self._v_down), np.clip(a_z, -self._v_down, self._v_down)])
+        elif self._phase == "slide":
+            desired = end[:2] + _cap(-end[:2], LEAD_M)
+            a_xy = _cap((desired - target[:2]) / tsk.ACTION_STEP_M, self._v_slide)
+            a_z = np.clip(-0.03 * (force[2] + PRESS_FORCE_N), -0.2, 0.2)
+            a = np.array([*a_xy, a_z])
+        else:
+            a_xy = _cap(-target[:2] / tsk.ACTION_STEP_M, 0.3)   # flange over the hole: upright peg
+            a_z = 0.3 if force[2] < -JAM_FORCE_N else -self._v_insert
+            a = np.array([*a_xy, a_z])
+        a = a + self._rng.normal(0.0, ACTION_NOISE, 3) * (not self._fast)
+        return np.clip(a, -1.0, 1.0)
+
+
+def _cap(v: np.ndarray, speed: float) -> np.ndarray:
+    n = float(np.linalg.norm(v))
+    return v if n <= speed else v * (speed / n)

@@ -1,0 +1,153 @@
+"""The MJCF model, built in code: hole plate, Cartesian flange, soft wrist, peg, F/T sensor.
+
+Frames: the hole frame is the world frame; the plate's top surface is z = 0, the hole is blind
+and its bottom (a plane) is z = -hole_depth.  Body tree:
+
+    world ─ plate pieces (convex prisms, one per hole edge), hole bottom (plane)
+          └ flange  slides x, y, z, position-servoed (the arm's Cartesian controller),
+              │     gravity-compensated, no collision geometry (nothing preloads the wrist)
+              └ wrist  slides x, y, z + a ball joint, all with springs: the soft wrist
+                  └ ft   1e-6 kg dummy body with the F/T site; the peg hangs below it
+                      └ peg  0.1 kg, convex prism pieces from z = 0 down to -peg_length
+
+The wrist is isotropic in the plane by construction (equal x/y springs, a ball joint), so any
+planar orthogonal map is a symmetry of the dynamics; zero-length tendons are avoided (singular).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from dm_control import mjcf
+
+from symrl.tasks.peg_in_hole import geometry
+from symrl.tasks.peg_in_hole.config import PegInHoleConfig
+
+TIMESTEP_S = 0.002
+FLANGE_MASS_KG = 10.0                # effective arm inertia seen by the Cartesian servo
+SERVO_KP_N_PER_M = 6250.0            # ω_n = 25 rad/s: the flange lags its target by ~1 control step
+SERVO_KV_NS_PER_M = 500.0            # critically damped
+WRIST_K_N_PER_M = 4000.0             # reference: five 800 N/m springs
+WRIST_C_NS_PER_M = 62.5              # reference: five 12.5 N·s/m dampers
+WRIST_BEND_K_NM_PER_RAD = 0.64       # reference: 2·k·r², r = 2 cm
+WRIST_BEND_C_NMS_PER_RAD = 0.01      # reference: 2·c·r²
+WRIST_MASS_KG = 0.01                 # the adapter
+FT_MASS_KG = 1e-6                    # dummy F/T body
+PEG_MASS_KG = 0.1
+PIVOT_TO_PEG_TOP_M = 0.02            # wrist pivot to the F/T site at the top of the peg
+FLANGE_TO_PIVOT_M = 0.03             # flange to the wrist pivot (no contact between them)
+PEG_SOLREF = (0.004, 1.0)
+FRICTION = (1.0, 0.005, 0.0001)
+FLANGE_JOINTS = ("flange_x", "flange_y", "flange_z")
+WRIST_SLIDES = ("wrist_x", "wrist_y", "wrist_z")
+WRIST_BALL = "wrist_ball"
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """The exact outlines and their convex pieces (metres, hole frame)."""
+
+    peg: geometry.Outline
+    hole: geometry.Outline
+    peg_pieces: tuple[np.ndarray, ...]
+    plate_pieces: tuple[np.ndarray, ...]
+
+
+def build_geometry(config: PegInHoleConfig) -> Geometry:
+    """Peg outline from the config, hole = peg offset by the clearance at the faces."""
+    s = config.shape_config
+    c = config.clearance_m
+    if s.kind == "polygon":
+        peg = geometry.regular_polygon(s.sides, s.inradius, s.rotation_deg)
+        hole = geometry.regular_polygon(s.sides, s.inradius + c, s.rotation_deg)
+    elif s.kind == "circle":
+        peg = geometry.circle(s.radius, s.segments)
+        # The same regular polygon, its inradius grown by exactly the clearance.
+        inner = peg.inradius
+        hole = geometry.circle((inner + c) / np.cos(np.pi / s.segments), s.segments)
+    else:
+        peg = geometry.from_vertices(s.vertices)
+        hole = geometry.offset(peg, c)
+    return Geometry(peg, hole, tuple(geometry.peg_pieces(peg)),
+                    tuple(geometry.plate_pieces(hole, config.plate_radius_m)))
+
+
+def _prism(points: np.ndarray, z0: float, z1: float) -> list[float]:
+    verts = [[x, y, z] for z in (z0, z1) for x, y in points]
+    return np.asarray(verts, dtype=np.float64).ravel().tolist()
+
+
+def build_mjcf(config: PegInHoleConfig, geo: Geometry) -> mjcf.RootElement:
+    """The whole scene as an mjcf RootElement (names are unprefixed)."""
+    root = mjcf.RootElement(model="peg_in_hole")
+    root.compiler.autolimits = True
+    root.option.timestep = TIMESTEP_S
+    root.option.integrator = "implicitfast"
+    root.option.cone = "elliptic"
+    root.option.impratio = 20
+    root.option.gravity = (0, 0, -9.81)
+    root.option.flag.multiccd = "disable"   # multi-point CCD contacts are not mirror-symmetric
+    getattr(root.visual, "global").offwidth = 1280
+    getattr(root.visual, "global").offheight = 960
+    root.default.geom.solref = PEG_SOLREF
+    root.default.geom.friction = FRICTION
+    root.default.geom.condim = 3
+    root.asset.add("texture", name="grid", type="2d", builtin="checker", width=256, height=256,
+                   rgb1=(0.25, 0.27, 0.3), rgb2=(0.3, 0.32, 0.36))
+    root.asset.add("material", name="grid", texture="grid", texrepeat=(8, 8))
+    root.asset.add("material", name="plate", rgba=(0.55, 0.6, 0.7, 1))
+    root.asset.add("material", name="peg", rgba=(0.9, 0.5, 0.2, 1))
+    wb = root.worldbody
+    wb.add("light", pos=(0.3, -0.3, 0.8), dir=(-0.3, 0.3, -0.8), diffuse=(0.8, 0.8, 0.8))
+    wb.add("camera", name="front", pos=(0.0, -0.35, 0.22), xyaxes=(1, 0, 0, 0, 0.5, 0.87))
+    depth = config.hole_depth_m
+    wb.add("geom", name="hole_bottom", type="plane", size=(0.3, 0.3, 0.01), pos=(0, 0, -depth),
+           material="grid")
+    for i, piece in enumerate(geo.plate_pieces):
+        root.asset.add("mesh", name=f"plate_{i}", vertex=_prism(piece, -depth, 0.0))
+        wb.add("geom", name=f"plate_{i}", type="mesh", mesh=f"plate_{i}", material="plate")
+    wb.add("site", name="hole", pos=(0, 0, 0), size=(0.002,), rgba=(0, 1, 0, 0.5))
+
+    length = config.peg_length_m
+    peg_end_below_flange = FLANGE_TO_PIVOT_M + PIVOT_TO_PEG_TOP_M + length
+    flange = wb.add("body", name="flange", pos=(0, 0, peg_end_below_flange), gravcomp=1)
+    flange.add("inertial", pos=(0, 0, 0), mass=FLANGE_MASS_KG, diaginertia=(0.1, 0.1, 0.1))
+    for name, axis in zip(FLANGE_JOINTS, np.eye(3)):
+        flange.add("joint", name=name, type="slide", axis=axis)
+    flange.add("geom", name="flange", type="cylinder", size=(0.03, 0.008), contype=0,
+               conaffinity=0, rgba=(0.3, 0.3, 0.35, 1), mass=0)
+    # Proprioceptive "arm tip": where the peg end is when the wrist is relaxed.
+    flange.add("site", name="arm_tip", pos=(0, 0, -peg_end_below_flange), size=(0.003,),
+               rgba=(0, 0, 1, 0.4))
+
+    wrist = flange.add("body", name="wrist", pos=(0, 0, -FLANGE_TO_PIVOT_M))
+    wrist.add("inertial", pos=(0, 0, 0), mass=WRIST_MASS_KG, diaginertia=(1e-6, 1e-6, 1e-6))
+    for name, axis in zip(WRIST_SLIDES, np.eye(3)):
+        wrist.add("joint", name=name, type="slide", axis=axis, stiffness=WRIST_K_N_PER_M,
+                  damping=WRIST_C_NS_PER_M)
+    wrist.add("joint", name=WRIST_BALL, type="ball", stiffness=WRIST_BEND_K_NM_PER_RAD,
+              damping=WRIST_BEND_C_NMS_PER_RAD)
+    wrist.add("geom", name="adapter", type="sphere", size=(0.008,), contype=0, conaffinity=0,
+              rgba=(0.2, 0.2, 0.2, 1), mass=0)
+
+    ft = wrist.add("body", name="ft", pos=(0, 0, -PIVOT_TO_PEG_TOP_M))
+    ft.add("inertial", pos=(0, 0, 0), mass=FT_MASS_KG, diaginertia=(1e-12, 1e-12, 1e-12))
+    ft.add("site", name="ft", pos=(0, 0, 0), size=(0.004,))
+
+    peg = ft.add("body", name="peg", pos=(0, 0, 0))
+    r = geo.peg.circumradius
+    ixx = PEG_MASS_KG * (3 * r * r + length * length) / 12
+    peg.add("inertial", pos=(0, 0, -length / 2), mass=PEG_MASS_KG,
+            diaginertia=(ixx, ixx, PEG_MASS_KG * r * r / 2))
+    for i, piece in enumerate(geo.peg_pieces):
+        root.asset.add("mesh", name=f"peg_{i}", vertex=_prism(piece, -length, 0.0))
+        peg.add("geom", name=f"peg_{i}", type="mesh", mesh=f"peg_{i}", material="peg", mass=0)
+    peg.add("site", name="peg_end", pos=(0, 0, -length), size=(0.002,), rgba=(1, 0, 0, 1))
+
+    for name in FLANGE_JOINTS:
+        root.actuator.add("position", name=name, joint=name, kp=SERVO_KP_N_PER_M,
+                          kv=SERVO_KV_NS_PER_M)
+    root.sensor.add("force", name="ft_force", site="ft")
+    root.sensor.add("torque", name="ft_torque", site="ft")
+    return root

@@ -1,0 +1,83 @@
+"""`PegInHoleTask`: the symrl Task (layouts, env factory, symmetry proof, expert) for one config."""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import dm_env
+import numpy as np
+
+from symrl.errors import SpecError, SymmetryError
+from symrl.groups import FiniteGroup
+from symrl.reps import Layout
+from symrl.tasks.peg_in_hole import geometry, model as mdl, task as tsk
+from symrl.tasks.peg_in_hole.config import PegInHoleConfig
+from symrl.tasks.peg_in_hole.expert import ScriptedExpert
+from symrl.tasks.peg_in_hole.symmetry import transform_physics_state
+
+OBS_LAYOUT = Layout.of([("tip", "vector", 3), ("force", "vector", 3), ("torque", "pseudovector", 3)])
+ACTION_LAYOUT = Layout.of([("delta", "vector", 3)])
+
+
+class PegInHoleTask:
+    """A peg-in-hole POMDP for one part; builds the geometry and the model once."""
+
+    obs_layout = OBS_LAYOUT
+    action_layout = ACTION_LAYOUT
+    state_dim = tsk.STATE_DIM
+
+    def __init__(self, config: PegInHoleConfig) -> None:
+        self.config = config
+        self.max_episode_steps = config.max_episode_steps
+        self.geometry = mdl.build_geometry(config)
+        self.mjcf_model = mdl.build_mjcf(config, self.geometry)
+        self.part_name = config.part if config.part != "custom" else f"custom {config.shape.kind}"
+
+    def make_env(self, seed: int, observation: str = "pomdp") -> tsk.PegInHoleEnv:
+        """A seeded dm_env; observation 'pomdp' (9-D F/T + tip) or 'state' (9-D peg pose)."""
+        if observation not in ("pomdp", "state"):
+            raise SpecError(f"observation: expected 'pomdp' or 'state', got {observation!r}")
+        physics = tsk.make_physics(self.mjcf_model)
+        task = tsk.PegInHole(self.config, self.geometry.hole.inradius,
+                             self.geometry.hole.circumradius, observation,
+                             random=np.random.RandomState(seed))
+        return tsk.PegInHoleEnv(physics, task, self.config.max_episode_steps, self.config.n_substeps)
+
+    def check_symmetry(self, group: FiniteGroup) -> None:
+        """Prove exactly that every element maps the peg and hole outlines onto themselves.
+
+        Checking the generators proves it for the whole group; on failure every element is
+        scanned so the message names the first element that is not a symmetry.  The convex
+        pieces (peg and plate) are checked to be permuted as well (floats, by construction).
+        """
+        if group.dim != 2:
+            raise SymmetryError(f"peg_in_hole: group {group.name} acts on {group.dim}-D space; "
+                                f"expected a planar (2-D) group acting on the hole plane")
+        outlines = (("peg", self.geometry.peg), ("hole", self.geometry.hole))
+        proven = all(geometry.symmetry_violation(o, group.elements[i]) is None
+                     for _, o in outlines for i in group.generators)
+        for i in ([] if proven else range(group.order)):
+            for what, outline in outlines:
+                bad = geometry.symmetry_violation(outline, group.elements[i])
+                if bad is not None:
+                    raise SymmetryError(
+                        f"peg_in_hole: group {group.name} is not a symmetry of the {self.part_name} "
+                        f"{what} outline: {group.label(i)} maps vertex "
+                        f"({float(bad[0]):.6g}, {float(bad[1]):.6g}) off the outline")
+        for i in range(group.order):
+            g = group.matrices[i]
+            for what, pieces in (("peg", self.geometry.peg_pieces), ("plate", self.geometry.plate_pieces)):
+                if not geometry.pieces_permuted(pieces, g):
+                    raise SymmetryError(f"peg_in_hole: {group.label(i)} does not permute the convex "
+                                        f"{what} pieces of the {self.part_name}")
+
+    def expert(self, seed: int) -> Callable[[dm_env.Environment], np.ndarray]:
+        return ScriptedExpert(np.random.default_rng(seed), self.config.expert_style)
+
+    @staticmethod
+    def transform_physics_state(physics, g: np.ndarray) -> None:
+        transform_physics_state(physics, g)
+
+
+def make_task(config: PegInHoleConfig) -> PegInHoleTask:
+    return PegInHoleTask(config)

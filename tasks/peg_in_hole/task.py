@@ -1,0 +1,183 @@
+"""The POMDP: a dm_control `base.Task` on the model, wrapped in a `control.Environment`.
+
+Observation ("pomdp", 9-D, hole frame): arm-tip position / 0.15 m, F/T force / 50 N (tared for
+the peg's weight), F/T torque about the sensor site / 5 N·m.  Force and torque are measured in
+the site frame and rotated into the hole frame with f_hole = R f_site, τ_hole = R τ_site
+(R = site orientation in the hole frame; the reference code used Rᵀ, which is wrong).
+
+Observation ("state", 9-D): peg-end position in the hole frame / 0.15 m, then the first two
+columns of the peg's rotation matrix in the hole frame (6 numbers, a continuous orientation code).
+
+Action: (δx, δy, δz) ∈ [-1, 1]³.  The planar part is capped by its norm (a_xy / max(1, |a_xy|)),
+so the set of effective actions is rotation invariant; the flange target moves 1 cm per unit.
+
+Reward: 1 on the step the peg is inserted, minus `force_penalty` on any step with
+|f_z| ≥ `force_threshold_n`.  Inserted: the peg end is at least `insertion_depth_m` (30 mm)
+below the plate's top surface and within the hole's inscribed circle laterally.
+Episode end: success or the arm tip leaving the workspace disk (|tip_xy| ≥ 15 cm) terminate
+(discount 0); the time limit truncates (discount 1).  A diverging simulation (NaN or a MuJoCo
+instability warning) ends the episode with reward 0 and discount 0, the last finite observation,
+and sets `env.diverged` (and increments `env.divergences`) for the runner to count.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import dm_env
+from dm_control import mjcf
+from dm_control.rl import control
+from dm_control.suite import base
+from dm_env import specs
+
+from symrl.tasks.peg_in_hole import model as mdl
+from symrl.tasks.peg_in_hole.config import PegInHoleConfig
+
+CONTROL_TIMESTEP_S = 0.1
+POSITION_SCALE_M = 0.15
+FORCE_SCALE_N = 50.0
+TORQUE_SCALE_NM = 5.0
+ACTION_STEP_M = 0.01
+WORKSPACE_RADIUS_M = 0.15
+START_RADIUS_M = 0.05
+START_LIFT_M = (0.05, 0.12)
+OBS_DIM = 9
+STATE_DIM = 9
+ACTION_DIM = 3
+
+
+class Physics(mjcf.Physics):
+    """mjcf Physics with accessors for the quantities the task reads."""
+
+    def site_pos(self, name: str) -> np.ndarray:
+        return self.named.data.site_xpos[name].copy()
+
+    def site_rot(self, name: str) -> np.ndarray:
+        return self.named.data.site_xmat[name].reshape(3, 3).copy()
+
+    def wrench_hole(self) -> tuple[np.ndarray, np.ndarray]:
+        """(force N, torque N·m) at the F/T site, in the hole (= world) frame, weight tared."""
+        rot = self.site_rot("ft")
+        force = rot @ self.named.data.sensordata["ft_force"] - self.tare
+        torque = rot @ self.named.data.sensordata["ft_torque"]
+        return force, torque
+
+    @property
+    def tare(self) -> np.ndarray:
+        hanging = mdl.PEG_MASS_KG + mdl.FT_MASS_KG
+        return np.array([0.0, 0.0, hanging * -self.model.opt.gravity[2]])
+
+
+class PegInHole(base.Task):
+    """Insert the peg into the hole; see the module docstring for the interface."""
+
+    def __init__(self, config: PegInHoleConfig, hole_inradius_m: float, hole_circumradius_m: float,
+                 observation: str, random: int | np.random.RandomState | None = None) -> None:
+        super().__init__(random=random)
+        self._config = config
+        self._hole_inradius = hole_inradius_m
+        self.hole_circumradius = hole_circumradius_m
+        self._observation = observation
+        self.last_observation = np.zeros(OBS_DIM)
+
+    # --- dm_control hooks -------------------------------------------------------------------
+    def initialize_episode(self, physics: Physics) -> None:
+        """Arm tip uniform in a 5 cm disk (rotation invariant), peg end 5-12 cm above the plate."""
+        r = START_RADIUS_M * np.sqrt(self.random.uniform())
+        theta = self.random.uniform(0.0, 2.0 * np.pi)
+        lift = self.random.uniform(*START_LIFT_M)
+        start = np.array([r * np.cos(theta), r * np.sin(theta), lift])
+        hanging = mdl.WRIST_MASS_KG + mdl.FT_MASS_KG + mdl.PEG_MASS_KG
+        with physics.reset_context():
+            physics.named.data.qpos[list(mdl.FLANGE_JOINTS)] = start
+            # Start the wrist at its static sag so the first observation is at rest.
+            physics.named.data.qpos["wrist_z"] = hanging * physics.model.opt.gravity[2] / mdl.WRIST_K_N_PER_M
+            physics.data.ctrl[:] = start
+        self.last_observation = self.get_observation(physics)
+
+    def before_step(self, action: np.ndarray, physics: Physics) -> None:
+        physics.data.ctrl[:] = physics.data.ctrl + ACTION_STEP_M * effective_action(action)
+
+    def after_step(self, physics: Physics) -> None:
+        physics.forward()   # sensors (acceleration stage) for the state reached
+
+    def action_spec(self, physics: Physics) -> specs.BoundedArray:
+        return specs.BoundedArray((ACTION_DIM,), np.float64, -1.0, 1.0, name="delta")
+
+    def observation_spec(self, physics: Physics) -> specs.Array:
+        return specs.Array((OBS_DIM if self._observation == "pomdp" else STATE_DIM,), np.float64,
+                           name=self._observation)
+
+    def get_observation(self, physics: Physics) -> np.ndarray:
+        obs = pomdp_observation(physics) if self._observation == "pomdp" else state_observation(physics)
+        if np.all(np.isfinite(obs)):
+            self.last_observation = obs
+        return obs
+
+    def get_reward(self, physics: Physics) -> float:
+        force, _ = physics.wrench_hole()
+        penalty = self._config.force_penalty if abs(force[2]) >= self._config.force_threshold_n else 0.0
+        return float(self.is_inserted(physics)) - penalty
+
+    def get_termination(self, physics: Physics) -> float | None:
+        if self.is_inserted(physics) or self.left_workspace(physics):
+            return 0.0
+        return None
+
+    # --- task predicates ----------------------------------------------------------------------
+    def is_inserted(self, physics: Physics) -> bool:
+        end = physics.site_pos("peg_end")
+        return bool(end[2] <= -self._config.insertion_depth_m
+                    and np.hypot(end[0], end[1]) <= self._hole_inradius)
+
+    @staticmethod
+    def left_workspace(physics: Physics) -> bool:
+        tip = physics.site_pos("arm_tip")
+        return bool(np.hypot(tip[0], tip[1]) >= WORKSPACE_RADIUS_M)
+
+
+def effective_action(action: np.ndarray) -> np.ndarray:
+    """Clip to [-1, 1]³, then cap the planar part by its norm (rotation-invariant action set)."""
+    a = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
+    a[:2] = a[:2] / max(1.0, float(np.hypot(a[0], a[1])))
+    return a
+
+
+def pomdp_observation(physics: Physics) -> np.ndarray:
+    force, torque = physics.wrench_hole()
+    return np.concatenate([physics.site_pos("arm_tip") / POSITION_SCALE_M,
+                           force / FORCE_SCALE_N, torque / TORQUE_SCALE_NM])
+
+
+def state_observation(physics: Physics) -> np.ndarray:
+    rot = physics.site_rot("peg_end")
+    return np.concatenate([physics.site_pos("peg_end") / POSITION_SCALE_M, rot[:, 0], rot[:, 1]])
+
+
+class PegInHoleEnv(control.Environment):
+    """control.Environment that turns a diverging simulation into a counted episode end."""
+
+    def __init__(self, physics: Physics, task: PegInHole, time_limit_steps: int,
+                 n_substeps: int) -> None:
+        super().__init__(physics, task, time_limit=float("inf"), n_sub_steps=n_substeps)
+        self._step_limit = time_limit_steps
+        self.diverged = False
+        self.divergences = 0
+
+    def reset(self) -> dm_env.TimeStep:
+        self.diverged = False
+        return super().reset()
+
+    def step(self, action: np.ndarray) -> dm_env.TimeStep:
+        try:
+            return super().step(action)
+        except control.PhysicsError:
+            self.diverged = True
+            self.divergences += 1
+            self._reset_next_step = True
+            return dm_env.TimeStep(dm_env.StepType.LAST, 0.0, 0.0, self.task.last_observation.copy())
+
+
+def make_physics(root: mjcf.RootElement) -> Physics:
+    physics = Physics.from_xml_string(root.to_xml_string(), assets=root.get_assets())
+    physics.legacy_step = False   # plain mj_step; after_step runs mj_forward for the sensors
+    return physics
