@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import os
 import sys
+from pathlib import Path
 from typing import Callable, Sequence
 
 import sympy as sp
@@ -58,9 +61,89 @@ def cmd_check(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_run(args: argparse.Namespace) -> int:
+    from symrl.analysis import plot
+    from symrl.runner import Runner
+    spec = _load(args)
+    if args.seed is not None:
+        spec = spec.replace(train=dataclasses.replace(spec.train, seed=args.seed))
+    runner = Runner(spec, run_dir=args.run_dir, runs_root=args.runs_root, quiet=args.quiet)
+    history = runner.run()
+    figure = plot([runner.run_dir], runner.run_dir / "learning_curve.png")
+    last = history[-1]
+    print(f"{runner.run_dir}: {last['env_steps']} env steps, {last['updates']} updates, "
+          f"success {last['success_rate']:.2f}, mean length {last['mean_length']:.1f}, "
+          f"{last['wall_time_s']:.0f} s")
+    print(f"learning curve: {figure}")
+    return 0
+
+
+def cmd_demos(args: argparse.Namespace) -> int:
+    from symrl import demos, registry
+    spec = _load(args)
+    task = registry.get_task(spec.task.name).factory(spec.task.params)
+    summary = demos.generate_demos(task, args.n, Path(args.out), seed=args.seed)
+    print(summary)
+    return 0
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    from symrl import registry
+    from symrl.render import render_scene
+    spec = _load(args)
+    task = registry.get_task(spec.task.name).factory(spec.task.params)
+    print(render_scene(task, Path(args.out), seed=args.seed, width=args.width, height=args.height))
+    return 0
+
+
+def cmd_eval(args: argparse.Namespace) -> int:
+    from symrl.policy import TrainedPolicy
+    from symrl.spec import load_spec
+    policy = TrainedPolicy(args.run)
+    target = load_spec(args.spec) if args.spec else None
+    result = policy.evaluate(target, episodes=args.n, seed=args.seed)
+    name = target.source if target else policy.spec.source
+    print(f"{args.run} on {name}: success {result['success_rate']:.2f} over {args.n} episodes, "
+          f"mean length {result['mean_length']:.1f}")
+    return 0
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    from symrl.analysis import expand_run_dirs, plot
+    print(plot(expand_run_dirs(args.runs), Path(args.out), title=args.title))
+    return 0
+
+
+def cmd_table(args: argparse.Namespace) -> int:
+    from symrl.analysis import expand_run_dirs, table
+    print("\n".join(table(expand_run_dirs(args.runs))))
+    return 0
+
+
+def cmd_replay(args: argparse.Namespace) -> int:
+    from symrl.policy import TrainedPolicy
+    print(TrainedPolicy(args.run).record(Path(args.out), seed=args.seed))
+    return 0
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from symrl import sweep
+    agents = args.agents.split(",") if args.agents else [None]
+    grid = sweep.jobs(args.specs, agents, sweep.parse_seeds(args.seeds), args.profile,
+                      args.overrides, args.runs_root)
+    if args.backend == "ray":
+        results = sweep.run_ray(grid, args.address, args.workers)
+    else:
+        results = sweep.run_local(grid, args.workers)
+    for r in results:
+        print(f"{r['run_dir']}: success {r['success_rate']} at {r['env_steps']} env steps")
+    return 0
+
+
 COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
-    "groups": cmd_groups,
-    "check": cmd_check,
+    "groups": cmd_groups, "check": cmd_check, "run": cmd_run, "demos": cmd_demos,
+    "render": cmd_render, "eval": cmd_eval, "plot": cmd_plot, "table": cmd_table,
+    "replay": cmd_replay, "sweep": cmd_sweep,
 }
 
 
@@ -82,6 +165,58 @@ def build_parser() -> argparse.ArgumentParser:
     check = sub.add_parser("check", help="validate a spec and prove its group is a symmetry of the task",
                            description="Validate a whole spec; prove the group is a symmetry of the task.")
     _spec_args(check)
+    run = sub.add_parser("run", help="train: demos, phase 1, phase 2, evaluations (resumes)",
+                         description="Run an experiment end to end into runs/<spec>/<agent>/seed<k>/; "
+                                     "rerunning the same command resumes a killed run.")
+    _spec_args(run)
+    run.add_argument("--seed", type=int, help="shorthand for --set train.seed=N")
+    run.add_argument("--runs-root", default="runs", help="where run directories go (default runs/)")
+    run.add_argument("--run-dir", help="an explicit run directory instead of runs/<spec>/<agent>/seed<k>")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    demos = sub.add_parser("demos", help="generate expert demonstrations",
+                           description="Run the task's scripted expert and write one .npz per episode.")
+    _spec_args(demos)
+    demos.add_argument("-n", type=int, default=10, help="number of episodes")
+    demos.add_argument("-o", "--out", required=True, help="output folder")
+    demos.add_argument("--seed", type=int, default=0)
+    render = sub.add_parser("render", help="draw the scene to a PNG",
+                            description="Render the task's scene offscreen (MuJoCo on the CPU).")
+    _spec_args(render)
+    render.add_argument("-o", "--out", required=True, help="output PNG")
+    render.add_argument("--seed", type=int, default=0)
+    render.add_argument("--width", type=int, default=640)
+    render.add_argument("--height", type=int, default=480)
+    ev = sub.add_parser("eval", help="evaluate a trained policy, e.g. on another shape",
+                        description="Deterministic episodes of a run's final policy on its own spec "
+                                    "or on --spec OTHER (the paper's generalisation study).")
+    ev.add_argument("run", help="a run directory")
+    ev.add_argument("--spec", help="another spec to evaluate on")
+    ev.add_argument("-n", type=int, default=20, help="episodes (default 20)")
+    ev.add_argument("--seed", type=int, default=12345)
+    pl = sub.add_parser("plot", help="learning curves: success vs env steps, mean ± std over seeds",
+                        description="Plot evaluation success rate against phase-2 environment steps.")
+    pl.add_argument("runs", nargs="+", help="run directories or folders containing them")
+    pl.add_argument("-o", "--out", required=True, help="output PNG")
+    pl.add_argument("--title")
+    tb = sub.add_parser("table", help="converged episode length vs demos (the paper's Table II)",
+                        description="Mean episode length over the last evaluations, beside the demos'.")
+    tb.add_argument("runs", nargs="+", help="run directories or folders containing them")
+    rp = sub.add_parser("replay", help="record a video of a trained policy",
+                        description="Render one deterministic episode of a run's policy to a video.")
+    rp.add_argument("run", help="a run directory")
+    rp.add_argument("-o", "--out", required=True, help="output .mp4 (or .gif)")
+    rp.add_argument("--seed", type=int, default=0)
+    sw = sub.add_parser("sweep", help="run a grid of specs × agents × seeds",
+                        description="Run every combination on a local process pool (default) or Ray.")
+    sw.add_argument("specs", nargs="+", help="spec files or shipped spec names")
+    sw.add_argument("--agents", help="comma-separated agent names (default: each spec's)")
+    sw.add_argument("--seeds", default="0", help="e.g. 0-5 or 0,2,4")
+    sw.add_argument("--profile")
+    sw.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    sw.add_argument("--runs-root", default="runs")
+    sw.add_argument("--workers", type=int, default=max(1, (os.cpu_count() or 2) // 2))
+    sw.add_argument("--backend", choices=("local", "ray"), default="local")
+    sw.add_argument("--address", help="Ray cluster address (default: start a local Ray)")
     for name, func in COMMANDS.items():
         sub.choices[name].set_defaults(func=func)
     return parser

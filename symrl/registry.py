@@ -24,10 +24,12 @@ class Plugin:
     config: type          # a frozen dataclass; its fields are the spec's `params`
     factory: Callable[..., Any]
     doc: str = ""
+    observation: str = "pomdp"   # agents only: "state" for agents that see the privileged state
 
 
 _TASKS: dict[str, Plugin] = {}
 _AGENTS: dict[str, Plugin] = {}
+_BROKEN: dict[str, str] = {}   # plugin module → why it failed to import
 _LOADED = False
 
 
@@ -37,9 +39,15 @@ def register_task(name: str, config: type, factory: Callable[[Any], Any], doc: s
 
 
 def register_agent(name: str, config: type, factory: Callable[[Any, Any], Any],
-                   doc: str = "") -> None:
-    """factory(config, spaces: symrl.api.Spaces) -> symrl.api.Agent."""
-    _AGENTS[name] = Plugin(name, config, factory, doc)
+                   doc: str = "", observation: str = "pomdp") -> None:
+    """factory(config, spaces: symrl.api.Spaces) -> symrl.api.Agent.
+
+    observation: "pomdp" (the task's observation, acted on by the group) or "state" (the
+    privileged state, e.g. SAC-State; the runner then passes the trivial group).
+    """
+    if observation not in ("pomdp", "state"):
+        raise ValueError(f"register_agent({name!r}): observation must be 'pomdp' or 'state'")
+    _AGENTS[name] = Plugin(name, config, factory, doc, observation)
 
 
 def _load_plugins() -> None:
@@ -49,10 +57,14 @@ def _load_plugins() -> None:
     _LOADED = True
     for package in ("symrl.tasks", "symrl.agents"):
         pkg = importlib.import_module(package)
-        for info in pkgutil.iter_modules(pkg.__path__):
-            importlib.import_module(f"{package}.{info.name}")
-        for ep in entry_points(group=package):
-            ep.load()
+        modules = [(f"{package}.{info.name}", importlib.import_module)
+                   for info in pkgutil.iter_modules(pkg.__path__)]
+        modules += [(ep.value, lambda _, ep=ep: ep.load()) for ep in entry_points(group=package)]
+        for name, load in modules:
+            try:
+                load(name)
+            except Exception as exc:  # one broken plugin must not hide the others
+                _BROKEN[name] = f"{type(exc).__name__}: {exc}"
 
 
 def tasks() -> dict[str, Plugin]:
@@ -75,6 +87,7 @@ def get_agent(name: str, where: str = "agent.name") -> Plugin:
 
 def _get(table: dict[str, Plugin], name: str, where: str, what: str) -> Plugin:
     if name not in table:
+        broken = "".join(f"; plugin {m} failed to import ({why})" for m, why in _BROKEN.items())
         raise SpecError(f"{where}: unknown {what} {name!r}{closest(name, table)} "
-                        f"(expected one of {', '.join(sorted(table)) or 'none registered'})")
+                        f"(expected one of {', '.join(sorted(table)) or 'none registered'}){broken}")
     return table[name]

@@ -29,14 +29,14 @@ class PointConfig:
 
 class PointEnv(dm_env.Environment):
     def __init__(self, config: PointConfig, seed: int, observation: str):
-        self.config, self.rng, self.observation = config, np.random.default_rng(seed), observation
+        self.config, self.random, self.observation = config, np.random.default_rng(seed), observation
         self.pos, self.t = np.zeros(2), 0
 
     def _obs(self) -> np.ndarray:
         return np.concatenate([self.pos, [np.linalg.norm(self.pos)]]).astype(np.float32)
 
     def reset(self) -> dm_env.TimeStep:
-        angle = self.rng.uniform(0, 2 * np.pi)
+        angle = self.random.uniform(0, 2 * np.pi)
         self.pos = self.config.start_radius * np.array([np.cos(angle), np.sin(angle)])
         self.t = 0
         return dm_env.restart(self._obs())

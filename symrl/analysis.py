@@ -1,0 +1,93 @@
+"""Reading finished runs: learning curves (the paper's Fig. 5) and the converged-length table."""
+
+from __future__ import annotations
+
+import json
+from collections import defaultdict
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from symrl import rundir
+from symrl.errors import DataError
+
+DEMO_STATS_FILE = "demos.json"
+CONVERGED_EVALS = 3
+
+
+def expand_run_dirs(paths: Sequence[str]) -> list[Path]:
+    """Run directories given directly or found below the given folders (runs/square_FxyR4)."""
+    found: list[Path] = []
+    for p in map(Path, paths):
+        if (p / rundir.SPEC_FILE).exists():
+            found.append(p)
+        else:
+            found += sorted(q.parent for q in p.glob(f"**/{rundir.SPEC_FILE}"))
+    if not found:
+        raise DataError(f"{', '.join(paths)}: no run directories found (no {rundir.SPEC_FILE})")
+    return found
+
+
+def _label(run: Path) -> tuple[str, str]:
+    spec = rundir.read_spec(run)["spec"]
+    return Path(rundir.read_spec(run).get("source", "run")).stem, spec["agent"]["name"]
+
+
+def curves(runs: Sequence[Path]) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray, int]]:
+    """(spec, agent) → (env steps, mean success, std success, number of seeds)."""
+    grouped = defaultdict(list)
+    for run in runs:
+        rows = rundir.read_metrics(run)
+        grouped[_label(run)].append((np.array([r["env_steps"] for r in rows]),
+                                     np.array([r["success_rate"] for r in rows])))
+    out = {}
+    for key, series in grouped.items():
+        grid = np.unique(np.concatenate([s for s, _ in series]))
+        values = np.stack([np.interp(grid, s, v) for s, v in series])
+        out[key] = (grid, values.mean(0), values.std(0), len(series))
+    return out
+
+
+def plot(runs: Sequence[Path], out: Path, title: str | None = None) -> Path:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    data = curves(runs)
+    specs = sorted({spec for spec, _ in data})
+    fig, axes = plt.subplots(1, len(specs), figsize=(5 * len(specs), 3.6), squeeze=False)
+    for ax, spec in zip(axes[0], specs):
+        for (s, agent), (x, mean, std, n) in sorted(data.items()):
+            if s != spec:
+                continue
+            ax.plot(x, mean, label=f"{agent} ({n} seed{'s' if n > 1 else ''})")
+            ax.fill_between(x, np.clip(mean - std, 0, 1), np.clip(mean + std, 0, 1), alpha=0.2)
+        ax.set(title=title or spec, xlabel="environment steps (phase 2)",
+               ylabel="evaluation success rate", ylim=(-0.02, 1.02))
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
+
+
+def table(runs: Sequence[Path]) -> list[str]:
+    """The paper's Table II: converged episode length (mean of the last evaluations) vs demos."""
+    grouped = defaultdict(list)
+    for run in runs:
+        rows = rundir.read_metrics(run)[-CONVERGED_EVALS:]
+        demo_file = run / DEMO_STATS_FILE
+        demo = json.loads(demo_file.read_text()) if demo_file.exists() else None
+        grouped[_label(run)].append((np.mean([r["mean_length"] for r in rows]),
+                                     np.mean([r["success_rate"] for r in rows]), demo))
+    lines = [f"{'spec':22s} {'agent':14s} {'seeds':>5s} {'success':>8s} {'converged length':>17s} "
+             f"{'demo length':>12s}"]
+    for (spec, agent), values in sorted(grouped.items()):
+        lengths = [v[0] for v in values]
+        demo = next((v[2] for v in values if v[2]), None)
+        demo_text = f"{demo['mean_length']:.1f}" if demo else "-"
+        lines.append(f"{spec:22s} {agent:14s} {len(values):5d} {np.mean([v[1] for v in values]):8.2f} "
+                     f"{np.mean(lengths):9.1f} ± {np.std(lengths):5.1f} {demo_text:>12s}")
+    return lines

@@ -1,0 +1,63 @@
+"""Where a run's demonstrations come from: a folder the spec names, or a cache made on first use.
+
+The cache lives under `<runs root>/demos/<task>-<hash of its params>/` and is shared by every
+agent and seed of the same task (as the paper's human demos were).  Generation holds a file
+lock, so a sweep's parallel runs neither race nor duplicate work.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import hashlib
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+from symrl.buffer import Episode
+from symrl.config import to_plain
+from symrl.errors import DataError
+from symrl.spec import Spec
+
+DEMO_SEED = 0
+
+
+def cache_dir(spec: Spec, runs_root: Path) -> Path:
+    params = json.dumps({"task": spec.task.name, "params": to_plain(spec.task.params)}, sort_keys=True)
+    digest = hashlib.sha256(params.encode()).hexdigest()[:12]
+    return Path(runs_root) / "demos" / f"{spec.task.name}-{digest}"
+
+
+def demos_for_run(task: Any, spec: Spec, observation: str, runs_root: Path) -> list[Episode]:
+    """`spec.train.demos` expert episodes, as buffer episodes of the agent's observation kind."""
+    from symrl import demos  # TEMP until symrl/demos.py lands
+    n = spec.train.demos
+    if spec.train.demo_dir:
+        folder = Path(spec.train.demo_dir)
+    else:
+        folder = cache_dir(spec, runs_root)
+        folder.mkdir(parents=True, exist_ok=True)
+        with open(folder / ".lock", "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            have = len(list(folder.glob("*.npz")))
+            if have < n:
+                if task.expert(DEMO_SEED) is None:
+                    raise DataError(f"{spec.source}: train.demos: task {spec.task.name!r} has no "
+                                    "expert; set train.demos: 0 and train.warmup_steps, or demo_dir")
+                demos.generate_demos(task, n, folder, seed=DEMO_SEED)
+    obs_dim = task.state_dim if observation == "state" else task.obs_layout.dim
+    loaded = demos.load_demos(folder, task.obs_layout.dim, task.action_layout.dim)
+    if len(loaded) < n:
+        raise DataError(f"{folder}: {len(loaded)} demonstrations, the spec asks for {n} (train.demos)")
+    out = []
+    for demo in loaded[:n]:
+        obs = demo.state if observation == "state" else demo.obs
+        if obs.shape[-1] != obs_dim:
+            raise DataError(f"{folder}: demonstrations have {obs.shape[-1]}-D {observation} "
+                            f"observations, expected {obs_dim}")
+        out.append(Episode(np.asarray(obs, np.float32), np.asarray(demo.actions, np.float32),
+                           np.asarray(demo.rewards, np.float32),
+                           np.asarray(demo.discounts, np.float32), expert=True))
+    return out

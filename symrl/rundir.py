@@ -1,0 +1,108 @@
+"""Run directories: runs/<spec>/<agent>/seed<k>/ with the resolved spec, metrics and checkpoints."""
+
+from __future__ import annotations
+
+import csv
+import importlib.metadata
+import subprocess
+from pathlib import Path
+from typing import Any, Sequence
+
+import yaml
+
+from symrl.errors import DataError
+from symrl.spec import Spec
+
+SPEC_FILE, METRICS_FILE, CHECKPOINT_FILE, POLICY_FILE = (
+    "spec.yaml", "metrics.csv", "checkpoint.pkl", "policy.pkl")
+_PACKAGES = ("symrl", "jax", "jaxlib", "dm-haiku", "optax", "rlax", "distrax", "dm-control",
+             "mujoco", "sympy", "numpy")
+
+
+def run_dir_for(spec: Spec, root: str | Path = "runs") -> Path:
+    return Path(root) / spec.name / spec.agent.name / f"seed{spec.train.seed}"
+
+
+def provenance() -> dict[str, Any]:
+    """Package versions and the git revision, so a result can be traced to its code."""
+    versions = {}
+    for name in _PACKAGES:
+        try:
+            versions[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            versions[name] = None
+    try:
+        rev = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
+                             cwd=Path(__file__).parent, timeout=5).stdout.strip() or None
+    except (OSError, subprocess.TimeoutExpired):
+        rev = None
+    return {"versions": versions, "git_revision": rev}
+
+
+def prepare(run_dir: Path, spec: Spec) -> bool:
+    """Create the run dir or accept an existing one made by the same spec; True if it resumes.
+
+    A directory made by a different spec is refused, never overwritten.
+    """
+    spec_path = run_dir / SPEC_FILE
+    resolved = spec.resolved()
+    if spec_path.exists():
+        try:
+            stored = yaml.safe_load(spec_path.read_text())["spec"]
+        except (yaml.YAMLError, KeyError, TypeError):
+            raise DataError(f"{spec_path}: unreadable run spec; refusing to overwrite {run_dir}") from None
+        if stored != resolved:
+            diff = sorted(_diff(stored, resolved))
+            raise DataError(f"{run_dir}: made by a different spec (differs at {', '.join(diff[:3])}); "
+                            "use another --run-dir or remove it")
+        return (run_dir / CHECKPOINT_FILE).exists()
+    run_dir.mkdir(parents=True, exist_ok=True)
+    spec_path.write_text(yaml.safe_dump({"spec": resolved, "source": spec.source,
+                                         **provenance()}, sort_keys=False))
+    return False
+
+
+def read_spec(run_dir: Path) -> dict[str, Any]:
+    path = Path(run_dir) / SPEC_FILE
+    if not path.exists():
+        raise DataError(f"{run_dir}: not a run directory (no {SPEC_FILE})")
+    return yaml.safe_load(path.read_text())
+
+
+def _diff(a: Any, b: Any, prefix: str = "") -> list[str]:
+    if isinstance(a, dict) and isinstance(b, dict):
+        out = []
+        for k in set(a) | set(b):
+            out += _diff(a.get(k), b.get(k), f"{prefix}.{k}" if prefix else str(k))
+        return out
+    return [] if a == b else [prefix or "<root>"]
+
+
+def write_metrics(run_dir: Path, rows: Sequence[dict[str, Any]]) -> None:
+    """Rewrite metrics.csv from the evaluation history (so a resumed run has no duplicates)."""
+    if not rows:
+        return
+    fields = list(rows[0])
+    for row in rows:
+        fields += [k for k in row if k not in fields]
+    tmp = run_dir / f".{METRICS_FILE}.tmp"
+    with open(tmp, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=fields)
+        writer.writeheader()
+        writer.writerows(rows)
+    tmp.replace(run_dir / METRICS_FILE)
+
+
+def read_metrics(run_dir: Path) -> list[dict[str, float]]:
+    path = Path(run_dir) / METRICS_FILE
+    if not path.exists():
+        raise DataError(f"{run_dir}: no {METRICS_FILE} (has the run evaluated yet?)")
+    with open(path, newline="") as f:
+        return [{k: _number(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def _number(text: str) -> Any:
+    try:
+        return float(text)
+    except ValueError:
+        return text

@@ -1,0 +1,334 @@
+"""The runner: compose task, group and agent from a spec; demos → phase 1 → phase 2 → evaluation.
+
+Phase 1 trains on demonstrations only (as many updates as demo steps).  Phase 2 collects one
+episode at a time with the stochastic policy and performs `updates_per_step` updates per
+environment step.  Every `eval_every` environment steps it runs `eval.episodes` deterministic
+episodes on a separately seeded environment.  Demo steps do not count toward `env_steps`
+(the paper's curves show phase 2; the reference code counted them).  Everything needed to
+continue is checkpointed atomically, so rerunning the same command after a kill resumes.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import dm_env
+import jax
+import numpy as np
+
+from symrl import checkpoint, registry, rundir
+from symrl.analysis import DEMO_STATS_FILE
+from symrl.api import Agent, Spaces
+from symrl.buffer import Episode, EpisodeBuffer
+from symrl.demo_cache import demos_for_run
+from symrl.errors import SymrlError
+from symrl.groups import load_group
+from symrl.reps import Layout
+from symrl.runlog import RunLogger
+from symrl.spec import Spec
+
+TRIVIAL_GROUP = "trivial"
+
+
+def flat_obs(observation: Any) -> np.ndarray:
+    """dm_control returns an OrderedDict of arrays; agents see one flat float32 vector."""
+    if isinstance(observation, dict):
+        return np.concatenate([np.ravel(v) for v in observation.values()]).astype(np.float32)
+    return np.asarray(observation, np.float32).ravel()
+
+
+def observation_kind(spec: Spec) -> str:
+    """'state' for agents that see the privileged state (SAC-State), else 'pomdp'."""
+    return registry.get_agent(spec.agent.name).observation
+
+
+def build_spaces(task: Any, spec: Spec) -> Spaces:
+    """The agent's view of the task: the spec's group acting on observation and action.
+
+    A state-observation agent gets the trivial group: its state has no declared field layout.
+    """
+    if observation_kind(spec) == "state":
+        layout = Layout.of([("state", "scalar", task.state_dim)])
+        return Spaces.build(layout, task.action_layout, load_group(TRIVIAL_GROUP))
+    return Spaces.build(task.obs_layout, task.action_layout, spec.group)
+
+
+def build(spec: Spec) -> tuple[Any, Spaces, Agent]:
+    task = registry.get_task(spec.task.name).factory(spec.task.params)
+    spaces = build_spaces(task, spec)
+    agent = registry.get_agent(spec.agent.name).factory(spec.agent.params, spaces)
+    return task, spaces, agent
+
+
+def env_random(env: dm_env.Environment) -> Any:
+    """The numpy randomness of an environment: dm_control's `env.task.random`, or `env.random`."""
+    task = getattr(env, "task", None)
+    return getattr(task, "random", None) if task is not None else getattr(env, "random", None)
+
+
+def get_random_state(rand: Any) -> Any:
+    return rand.get_state() if isinstance(rand, np.random.RandomState) else rand.bit_generator.state
+
+
+def set_random_state(rand: Any, state: Any) -> None:
+    if isinstance(rand, np.random.RandomState):
+        rand.set_state(state)
+    else:
+        rand.bit_generator.state = state
+
+
+@dataclass
+class Rollout:
+    episode: Episode | None
+    success: bool
+    length: int
+    ret: float
+    diverged: bool
+
+
+def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], np.ndarray],
+            reset: Callable[[], None] = lambda: None) -> Rollout:
+    """One episode.  A diverging simulation (PhysicsError or a non-finite observation) ends the
+    episode as a truncation and drops the broken step; it is reported, never raised."""
+    ts = env.reset()
+    reset()
+    obs, actions, rewards, discounts = [flat_obs(ts.observation)], [], [], []
+    diverged = False
+    while not ts.last():
+        action = np.asarray(policy(obs[-1], actions[-1] if actions else None), np.float32)
+        try:
+            ts = env.step(action)
+            next_obs = flat_obs(ts.observation)
+        except Exception as exc:  # dm_control raises PhysicsError; other tasks their own
+            if "Physics" not in type(exc).__name__:
+                raise
+            diverged = True
+            break
+        if not np.all(np.isfinite(next_obs)):
+            diverged = True
+            break
+        obs.append(next_obs)
+        actions.append(action)
+        rewards.append(float(ts.reward or 0.0))
+        discounts.append(float(ts.discount))
+    n = len(actions)
+    success = bool(n and discounts[-1] == 0.0 and rewards[-1] > 0.0 and not diverged)
+    episode = Episode(np.stack(obs), np.stack(actions), np.asarray(rewards, np.float32),
+                      np.asarray(discounts, np.float32)) if n else None
+    return Rollout(episode, success, n, float(sum(rewards)), diverged)
+
+
+@dataclass
+class Counters:
+    env_steps: int = 0
+    updates: int = 0
+    episodes: int = 0
+    phase1_updates: int = 0
+    diverged: int = 0
+    wall_time_s: float = 0.0
+    next_eval: int = 0
+    next_checkpoint: int = 0
+    history: list = field(default_factory=list)
+
+
+class Runner:
+    """Owns one run directory.  `run()` trains to the budget, resuming when a checkpoint exists."""
+
+    def __init__(self, spec: Spec, run_dir: Path | None = None, runs_root: str | Path = "runs",
+                 quiet: bool = False, on_checkpoint: Callable[["Runner"], None] | None = None):
+        self.spec = spec
+        self.runs_root = Path(runs_root)
+        self.run_dir = Path(run_dir) if run_dir else rundir.run_dir_for(spec, runs_root)
+        self.quiet = quiet or bool(os.environ.get("CI")) or not sys.stderr.isatty()
+        self.on_checkpoint = on_checkpoint
+        self.task, self.spaces, self.agent = build(spec)
+        self.observation = observation_kind(spec)
+        seed = spec.train.seed
+        self.env = self.task.make_env(seed, self.observation)
+        self.eval_env = self.task.make_env(seed + spec.eval.seed_offset, self.observation)
+        for env in (self.env, self.eval_env):
+            if env_random(env) is None:
+                raise SymrlError(f"task {spec.task.name!r}: its environment exposes no randomness "
+                                 "(env.task.random or env.random), so a run could not resume exactly")
+        self.max_len = self.task.max_episode_steps
+        self.batch_size = getattr(spec.agent.params, "batch_size", 32)
+        self.seq_len = min(getattr(spec.agent.params, "seq_len", self.max_len), self.max_len)
+        self.buffer = EpisodeBuffer(spec.train.buffer_episodes, self.max_len,
+                                    self.spaces.obs_dim, self.spaces.action_dim)
+        self.np_rng = np.random.default_rng(seed)
+        self.key = jax.random.PRNGKey(seed)
+        self.counters = Counters()
+        self.state: Any = None
+        self.last_metrics: dict[str, float] = {}
+
+    # ------------------------------------------------------------------ acting
+    def _next_key(self) -> Any:
+        self.key, sub = jax.random.split(self.key)
+        return sub
+
+    def policy(self, env_state: Any, deterministic: bool) -> tuple[Callable, Callable[[], None]]:
+        """A (obs, prev_action) -> action closure with its own recurrent carry, and its reset."""
+        holder = {"carry": self.agent.initial_carry()}
+        zero = np.zeros(self.spaces.action_dim, np.float32)
+
+        def act(obs: np.ndarray, prev: np.ndarray | None) -> np.ndarray:
+            action, holder["carry"] = self.agent.act(env_state, holder["carry"], obs,
+                                                zero if prev is None else prev,
+                                                self._next_key(), deterministic)
+            return np.asarray(action)
+
+        def reset() -> None:
+            holder["carry"] = self.agent.initial_carry()
+        return act, reset
+
+    def evaluate(self) -> dict[str, float]:
+        act, reset = self.policy(self.state, deterministic=True)
+        results = [rollout(self.eval_env, act, reset) for _ in range(self.spec.eval.episodes)]
+        return {"success_rate": float(np.mean([r.success for r in results])),
+                "mean_length": float(np.mean([r.length for r in results])),
+                "mean_return": float(np.mean([r.ret for r in results])),
+                "eval_diverged": int(sum(r.diverged for r in results))}
+
+    # ------------------------------------------------------------------ learning
+    def update(self, n: int) -> None:
+        for _ in range(n):
+            batch = self.buffer.sample(self.np_rng, self.batch_size, self.seq_len)
+            self.state, metrics = self.agent.update(self.state, batch)
+            self.counters.updates += 1
+        if n:
+            self.last_metrics = {k: float(v) for k, v in metrics.items()}
+
+    def demonstrations(self) -> list[Episode]:
+        return demos_for_run(self.task, self.spec, self.observation, self.runs_root)
+
+    # ------------------------------------------------------------------ persistence
+    def save(self) -> None:
+        payload = {
+            "agent_state": self.state, "buffer": self.buffer.state_dict(),
+            "np_rng": self.np_rng.bit_generator.state, "key": self.key,
+            "env_random": get_random_state(env_random(self.env)),
+            "eval_env_random": get_random_state(env_random(self.eval_env)),
+            "counters": self.counters.__dict__, "last_metrics": self.last_metrics}
+        checkpoint.save(self.run_dir / rundir.CHECKPOINT_FILE, payload)
+        if self.on_checkpoint:
+            self.on_checkpoint(self)
+
+    def restore(self) -> None:
+        payload = checkpoint.load(self.run_dir / rundir.CHECKPOINT_FILE)
+        self.state = jax.tree_util.tree_map(jax.numpy.asarray, payload["agent_state"])
+        self.buffer.load_state_dict(payload["buffer"])
+        self.np_rng.bit_generator.state = payload["np_rng"]
+        self.key = jax.numpy.asarray(payload["key"])
+        set_random_state(env_random(self.env), payload["env_random"])
+        set_random_state(env_random(self.eval_env), payload["eval_env_random"])
+        self.counters = Counters(**payload["counters"])
+        self.last_metrics = payload["last_metrics"]
+
+    def save_policy(self) -> None:
+        checkpoint.save(self.run_dir / rundir.POLICY_FILE,
+                        {"agent_state": self.state, "spec": self.spec.resolved()})
+
+    # ------------------------------------------------------------------ the protocol
+    def run(self) -> list[dict[str, Any]]:
+        """Train to the budget; return the evaluation history (also in metrics.csv)."""
+        resumed = rundir.prepare(self.run_dir, self.spec)
+        if resumed:
+            self.restore()
+        else:
+            self.state = self.agent.init(self._next_key())
+        with RunLogger(self.run_dir, self.spec, self.counters.env_steps, self.quiet) as log:
+            self._phase1(log)
+            self._phase2(log)
+        self.save_policy()
+        return self.counters.history
+
+    def _phase1(self, log: Any) -> None:
+        train = self.spec.train
+        c = self.counters
+        if c.episodes == 0 and c.phase1_updates == 0 and len(self.buffer) == 0:
+            self._fill_initial(log)
+        target = math.ceil(self._phase1_target())
+        while c.phase1_updates < target:
+            n = min(train.checkpoint_every, target - c.phase1_updates)
+            started = time.perf_counter()
+            self.update(n)
+            c.phase1_updates += n
+            c.wall_time_s += time.perf_counter() - started
+            log.phase1(c.phase1_updates, target, self.last_metrics)
+            self.save()
+
+    def _phase1_target(self) -> float:
+        expert_steps = int(self.buffer.lengths[: len(self.buffer)][self.buffer.expert[: len(self.buffer)]].sum())
+        return expert_steps * self.spec.train.updates_per_step
+
+    def _fill_initial(self, log: Any) -> None:
+        """Demonstrations when the spec asks for them; else a random-action warm-up."""
+        train = self.spec.train
+        if train.demos > 0:
+            episodes = self.demonstrations()
+            for episode in episodes:
+                self.buffer.add(episode)
+            lengths = [len(e) for e in episodes]
+            (self.run_dir / DEMO_STATS_FILE).write_text(json.dumps(
+                {"count": len(lengths), "mean_length": float(np.mean(lengths)),
+                 "std_length": float(np.std(lengths))}))
+            log.note(f"phase 1: {len(lengths)} demonstrations, {sum(lengths)} steps")
+        rand = np.random.default_rng(train.seed + 1)
+        started = time.perf_counter()
+        while self.counters.env_steps < train.warmup_steps:
+            result = rollout(self.env, lambda obs, prev: rand.uniform(-1, 1, self.spaces.action_dim))
+            self._record(result)
+        self.counters.wall_time_s += time.perf_counter() - started
+        if len(self.buffer) == 0:
+            raise SymrlError(f"{self.spec.source}: nothing to learn from: set train.demos > 0 "
+                             "(a task with an expert) or train.warmup_steps > 0")
+
+    def _record(self, result: Rollout) -> None:
+        c = self.counters
+        c.env_steps += result.length
+        c.episodes += 1
+        c.diverged += int(result.diverged)
+        if result.episode is not None:
+            self.buffer.add(result.episode)
+
+    def _phase2(self, log: Any) -> None:
+        train = self.spec.train
+        c = self.counters
+        while c.env_steps < train.env_steps or c.next_eval <= c.env_steps:
+            if c.next_eval <= c.env_steps:
+                self._evaluate(log)
+                continue
+            started = time.perf_counter()
+            act, reset = self.policy(self.state, deterministic=train.explore_deterministic)
+            result = rollout(self.env, act, reset)
+            self._record(result)
+            self.update(math.ceil(result.length * train.updates_per_step))
+            c.wall_time_s += time.perf_counter() - started
+            log.episode(c, result, self.last_metrics)
+            if c.env_steps >= c.next_checkpoint and c.next_eval > c.env_steps:
+                c.next_checkpoint = c.env_steps + train.checkpoint_every
+                self.save()
+
+    def _evaluate(self, log: Any) -> None:
+        c = self.counters
+        started = time.perf_counter()
+        row = {"env_steps": c.env_steps, "updates": c.updates, "episodes": c.episodes,
+               **self.evaluate(), "diverged_episodes": c.diverged}
+        c.wall_time_s += time.perf_counter() - started
+        row["wall_time_s"] = round(c.wall_time_s, 3)
+        row.update({f"train/{k}": v for k, v in self.last_metrics.items()})
+        c.history.append(row)
+        budget, every = self.spec.train.env_steps, self.spec.train.eval_every
+        c.next_eval = (sys.maxsize if c.env_steps >= budget
+                       else min((c.env_steps // every + 1) * every, budget))
+        rundir.write_metrics(self.run_dir, c.history)
+        log.evaluation(row)
+        c.next_checkpoint = c.env_steps + self.spec.train.checkpoint_every
+        self.save()

@@ -1,0 +1,95 @@
+"""The runner end to end on a fast fake task: phases, evaluations, run directory, resume."""
+
+import csv
+import textwrap
+
+import pytest
+
+import fake_plugins  # noqa: F401  (registers fake_point)
+from symrl import rundir
+from symrl.errors import DataError
+from symrl.runner import Runner
+from symrl.spec import load_spec
+
+SPEC = """
+task: {name: fake_point}
+group: FxyR4
+agent: {name: sac_obs, params: {batch_size: 16}}
+train: {env_steps: 300, demos: 0, warmup_steps: 60, eval_every: 100, checkpoint_every: 50}
+eval: {episodes: 3}
+"""
+
+
+class Killed(Exception):
+    pass
+
+
+def spec_file(tmp_path, text=SPEC):
+    path = tmp_path / "point.yaml"
+    path.write_text(textwrap.dedent(text))
+    return str(path)
+
+
+def without_wall_time(history):
+    return [{k: v for k, v in row.items() if k != "wall_time_s"} for row in history]
+
+
+def test_a_run_writes_its_directory(tmp_path):
+    spec = load_spec(spec_file(tmp_path))
+    runner = Runner(spec, runs_root=tmp_path / "runs", quiet=True)
+    history = runner.run()
+    assert runner.run_dir == tmp_path / "runs" / "point" / "sac_obs" / "seed0"
+    assert [row["env_steps"] for row in history][0] >= 60           # warm-up counted
+    assert history[-1]["env_steps"] >= 300
+    steps = [row["env_steps"] for row in history]
+    assert steps == sorted(steps) and len(steps) >= 3
+    for name in (rundir.SPEC_FILE, rundir.METRICS_FILE, rundir.CHECKPOINT_FILE, rundir.POLICY_FILE):
+        assert (runner.run_dir / name).exists(), name
+    assert list((runner.run_dir / "tb").glob("events.*"))
+    with open(runner.run_dir / rundir.METRICS_FILE) as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == len(history)
+    assert {"env_steps", "updates", "success_rate", "mean_length", "mean_return", "wall_time_s",
+            "train/critic_loss"} <= set(rows[0])
+    stored = rundir.read_spec(runner.run_dir)
+    assert stored["spec"]["agent"]["params"]["batch_size"] == 16
+    assert stored["versions"]["jax"] and "git_revision" in stored
+
+
+def test_a_killed_run_resumes_to_the_same_result(tmp_path):
+    path = spec_file(tmp_path)
+    straight = Runner(load_spec(path), run_dir=tmp_path / "straight", quiet=True).run()
+
+    saves = []
+
+    def kill_after_three(runner):
+        saves.append(runner.counters.env_steps)
+        if len(saves) == 3:
+            raise Killed()
+
+    with pytest.raises(Killed):
+        Runner(load_spec(path), run_dir=tmp_path / "killed", quiet=True,
+               on_checkpoint=kill_after_three).run()
+    resumed = Runner(load_spec(path), run_dir=tmp_path / "killed", quiet=True).run()
+    assert 0 < saves[-1] < straight[-1]["env_steps"]
+    assert without_wall_time(resumed) == without_wall_time(straight)
+
+
+def test_a_finished_run_does_not_train_again(tmp_path):
+    path = spec_file(tmp_path)
+    first = Runner(load_spec(path), run_dir=tmp_path / "r", quiet=True).run()
+    again = Runner(load_spec(path), run_dir=tmp_path / "r", quiet=True).run()
+    assert without_wall_time(again) == without_wall_time(first)
+
+
+def test_a_directory_made_by_another_spec_is_refused(tmp_path):
+    path = spec_file(tmp_path)
+    Runner(load_spec(path, ["train.env_steps=100"]), run_dir=tmp_path / "r", quiet=True).run()
+    with pytest.raises(DataError, match="made by a different spec.*train.env_steps"):
+        Runner(load_spec(path), run_dir=tmp_path / "r", quiet=True).run()
+
+
+def test_nothing_to_learn_from_is_an_error(tmp_path):
+    path = spec_file(tmp_path, SPEC.replace("warmup_steps: 60", "warmup_steps: 0"))
+    with pytest.raises(Exception, match="nothing to learn from"):
+        Runner(load_spec(path), run_dir=tmp_path / "r", quiet=True).run()
