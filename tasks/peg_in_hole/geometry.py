@@ -56,18 +56,17 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
-def _exact(value: float | int | str) -> sp.Rational:
+def exact(value: float | int | str | sp.Expr) -> sp.Expr:
     """A config number as the exact rational it was written as (0.02 → 1/50)."""
-    return sp.Rational(str(value))
+    return value if isinstance(value, sp.Expr) else sp.Rational(str(value))
 
 
-def regular_polygon(sides: int, inradius: float, rotation_deg: float = 0.0) -> Outline:
+def regular_polygon(sides: int, inradius: float | sp.Expr, rotation_deg: float = 0.0) -> Outline:
     """Regular n-gon with the given inradius; a vertex at angle rotation_deg (exact)."""
-    circum = _exact(inradius) / sp.cos(sp.pi / sides)
-    rot = _exact(rotation_deg) * sp.pi / 180
-    return Outline(tuple((sp.nsimplify(circum * sp.cos(rot + 2 * sp.pi * k / sides)),
-                          sp.nsimplify(circum * sp.sin(rot + 2 * sp.pi * k / sides)))
-                         for k in range(sides)))
+    circum = exact(inradius) / sp.cos(sp.pi / sides)
+    rot = exact(rotation_deg) * sp.pi / 180
+    return Outline(tuple((circum * sp.cos(rot + 2 * sp.pi * k / sides),
+                          circum * sp.sin(rot + 2 * sp.pi * k / sides)) for k in range(sides)))
 
 
 def circle(radius: float, segments: int) -> Outline:
@@ -75,9 +74,7 @@ def circle(radius: float, segments: int) -> Outline:
 
     With segments = 24 it has the exact symmetry D24, which contains D3, D4, D6 and D12.
     """
-    r = _exact(radius)
-    return Outline(tuple((r * sp.cos(2 * sp.pi * k / segments), r * sp.sin(2 * sp.pi * k / segments))
-                         for k in range(segments)))
+    return regular_polygon(segments, exact(radius) * sp.cos(sp.pi / segments), 0)
 
 
 def from_vertices(vertices: Sequence[Sequence[float]], where: str = "params.shape.vertices") -> Outline:
@@ -87,12 +84,13 @@ def from_vertices(vertices: Sequence[Sequence[float]], where: str = "params.shap
     for i, v in enumerate(vertices):
         if len(v) != 2:
             raise SpecError(f"{where}[{i}]: expected a point [x, y], got {list(v)!r}")
-    exact = [(_exact(x), _exact(y)) for x, y in vertices]
-    pts = np.array([[float(x), float(y)] for x, y in exact])
+    points = [(exact(x), exact(y)) for x, y in vertices]
+    pts = np.array([[float(x), float(y)] for x, y in points])
     if float(np.sum(_cross(pts, np.roll(pts, -1, axis=0)))) < 0:   # clockwise → counter-clockwise
-        exact, pts = exact[::-1], pts[::-1]
-    validate(Outline(tuple(exact)), where)
-    return Outline(tuple(exact))
+        points = points[::-1]
+    outline = Outline(tuple(points))
+    validate(outline, where)
+    return outline
 
 
 def validate(outline: Outline, where: str) -> None:
@@ -131,7 +129,7 @@ def offset(outline: Outline, clearance: float) -> Outline:
     The construction uses only lengths and angles, so it commutes with every orthogonal map:
     a symmetry of the peg is a symmetry of its hole.
     """
-    c = _exact(clearance)
+    c = exact(clearance)
     v = outline.vertices
     n = len(v)
     normals = []

@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import sympy as sp
 from dm_control import mjcf
 
 from symrl.tasks.peg_in_hole import geometry
@@ -57,15 +58,15 @@ class Geometry:
 def build_geometry(config: PegInHoleConfig) -> Geometry:
     """Peg outline from the config, hole = peg offset by the clearance at the faces."""
     s = config.shape_config
-    c = config.clearance_m
-    if s.kind == "polygon":
-        peg = geometry.regular_polygon(s.sides, s.inradius, s.rotation_deg)
-        hole = geometry.regular_polygon(s.sides, s.inradius + c, s.rotation_deg)
-    elif s.kind == "circle":
-        peg = geometry.circle(s.radius, s.segments)
-        # The same regular polygon, its inradius grown by exactly the clearance.
-        inner = peg.inradius
-        hole = geometry.circle((inner + c) / np.cos(np.pi / s.segments), s.segments)
+    c = geometry.exact(config.clearance_m)
+    if s.kind in ("polygon", "circle"):
+        # Regular polygons: the hole is the same polygon, its inradius grown by exactly c.
+        sides = s.sides if s.kind == "polygon" else s.segments
+        rot = s.rotation_deg if s.kind == "polygon" else 0
+        inradius = (geometry.exact(s.inradius) if s.kind == "polygon"
+                    else geometry.exact(s.radius) * sp.cos(sp.pi / sides))
+        peg = geometry.regular_polygon(sides, inradius, rot)
+        hole = geometry.regular_polygon(sides, inradius + c, rot)
     else:
         peg = geometry.from_vertices(s.vertices)
         hole = geometry.offset(peg, c)

@@ -1,0 +1,134 @@
+"""Proven symmetry of the peg-in-hole task: exact outline proofs and one-step simulation equivariance.
+
+The simulation test takes states along contact-rich expert trajectories (free motion, first
+touch, sliding on the plate, partial insertion), maps the full physical state and the action by
+every group element g, steps once, and compares with ρ_obs(g) applied to the original next
+observation.  Treating torque as a polar vector must fail under a reflection.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from symrl.errors import SymmetryError
+from symrl.groups import load_group
+from symrl.reps import Layout, representation
+from symrl.tasks.peg_in_hole import PART_GROUPS, PegInHoleConfig, ShapeConfig, make_task
+from symrl.tasks.peg_in_hole import task as tsk
+from symrl.tasks.peg_in_hole.symmetry import transform_physics_state
+
+CROSS = ((0.008, 0.024), (-0.008, 0.024), (-0.008, 0.008), (-0.024, 0.008), (-0.024, -0.008),
+         (-0.008, -0.008), (-0.008, -0.024), (0.008, -0.024), (0.008, -0.008), (0.024, -0.008),
+         (0.024, 0.008), (0.008, 0.008))
+RECTANGLE = ((0.03, 0.015), (-0.03, 0.015), (-0.03, -0.015), (0.03, -0.015))
+L_SHAPE = ((-0.01, -0.01), (0.03, -0.01), (0.03, 0.005), (0.005, 0.005), (0.005, 0.03), (-0.01, 0.03))
+PARTS = {name: (PegInHoleConfig(part=name), PART_GROUPS[name])
+         for name in ("triangle", "square", "pentagon", "hexagon", "round")}
+PARTS["cross"] = (PegInHoleConfig(part="custom", shape=ShapeConfig(kind="outline", vertices=CROSS)),
+                  "FxyR4")
+PARTS["rectangle"] = (PegInHoleConfig(part="custom",
+                                      shape=ShapeConfig(kind="outline", vertices=RECTANGLE)), "Fxy")
+TOL = 1e-3
+STATE_EVERY = 4          # states sampled along the trajectory (every 4th control step)
+
+
+@pytest.fixture(scope="module")
+def tasks():
+    return {name: make_task(cfg) for name, (cfg, _) in PARTS.items()}
+
+
+@pytest.mark.parametrize("name", list(PARTS))
+def test_declared_group_is_proven(tasks, name):
+    tasks[name].check_symmetry(load_group(PARTS[name][1]))
+
+
+@pytest.mark.parametrize("name, group, element", [
+    ("hexagon", "R4", "rotation by 90.0°"),
+    ("triangle", "Fxy", "reflection across the line at 90.0°"),
+    ("pentagon", "Fxy", "reflection across the line at 90.0°"),
+    ("square", "R3", "rotation by 120.0°"),
+])
+def test_wrong_group_names_the_element(tasks, name, group, element):
+    with pytest.raises(SymmetryError, match=f"group {group} is not a symmetry of the {name}.*{element}"):
+        tasks[name].check_symmetry(load_group(group))
+
+
+@pytest.mark.parametrize("group", ["Fx", "Fy", "R2", "R4", "FxyR4"])
+def test_l_shape_has_only_the_trivial_symmetry(group):
+    task = make_task(PegInHoleConfig(part="custom", shape=ShapeConfig(kind="outline", vertices=L_SHAPE)))
+    task.check_symmetry(load_group("trivial"))
+    with pytest.raises(SymmetryError, match="maps vertex"):
+        task.check_symmetry(load_group(group))
+
+
+def test_non_planar_group_is_rejected(tasks):
+    with pytest.raises(SymmetryError, match="planar"):
+        tasks["square"].check_symmetry(load_group("D4z"))
+
+
+def _trajectory(task, seed: int):
+    """(state, action, next observation, contacts) at every control step of one expert episode."""
+    env = task.make_env(seed)
+    policy = task.expert(seed)
+    m, d = env.physics.model._model, env.physics.data._data
+    spec = mujoco.mjtState.mjSTATE_INTEGRATION
+    ts = env.reset()
+    out = []
+    while not ts.last():
+        action = policy(env)
+        state = np.empty(mujoco.mj_stateSize(m, spec))
+        mujoco.mj_getState(m, d, state, spec)
+        ts = env.step(action)
+        out.append((state, action, ts.observation.copy(), env.physics.data.ncon))
+    assert ts.reward > 0.5, "the expert episode used for the test should succeed"
+    return env, out
+
+
+def _step_from(env, state: np.ndarray, g: np.ndarray, action: np.ndarray) -> np.ndarray:
+    """One control step from g·state with the given action; returns the next observation."""
+    physics = env.physics
+    mujoco.mj_setState(physics.model._model, physics.data._data, state,
+                       mujoco.mjtState.mjSTATE_INTEGRATION)
+    transform_physics_state(physics, g)
+    env.task.before_step(action, physics)
+    physics.step(env._n_sub_steps)
+    env.task.after_step(physics)
+    return tsk.pomdp_observation(physics)
+
+
+@pytest.mark.parametrize("name", list(PARTS))
+def test_one_step_equivariance_along_contact_rich_trajectory(tasks, name):
+    task = tasks[name]
+    group = load_group(PARTS[name][1])
+    rho_obs = representation(task.obs_layout, group)
+    rho_act = representation(task.action_layout, group)
+    env, traj = _trajectory(task, seed=3)
+    contacts = np.array([n for *_, n in traj])
+    forces = np.array([np.linalg.norm(o[3:6]) * tsk.FORCE_SCALE_N for _, _, o, _ in traj])
+    assert (contacts == 0).any() and (contacts > 0).any() and forces.max() > 1.0, \
+        "the trajectory must include free motion and contact"
+    worst = np.zeros(group.order)
+    for state, action, next_obs, _ in traj[::STATE_EVERY] + traj[-3:]:
+        for i in range(group.order):
+            got = _step_from(env, state, group.matrices[i], rho_act[i] @ action)
+            worst[i] = max(worst[i], np.max(np.abs(got - rho_obs[i] @ next_obs)))
+    bad = {group.label(i): f"{e:.1e}" for i, e in enumerate(worst) if e > TOL}
+    assert not bad, f"{name}: one-step equivariance error above {TOL}: {bad}"
+
+
+def test_torque_as_polar_vector_fails_under_reflection(tasks):
+    task = tasks["hexagon"]
+    group = load_group("Fx")
+    wrong = Layout.of([("tip", "vector", 3), ("force", "vector", 3), ("torque", "vector", 3)])
+    rho_right = representation(task.obs_layout, group)[1]
+    rho_wrong = representation(wrong, group)[1]
+    env, traj = _trajectory(task, seed=3)
+    err_right = err_wrong = 0.0
+    for state, action, next_obs, _ in traj[::STATE_EVERY]:
+        got = _step_from(env, state, group.matrices[1], representation(task.action_layout, group)[1] @ action)
+        err_right = max(err_right, np.max(np.abs(got - rho_right @ next_obs)))
+        err_wrong = max(err_wrong, np.max(np.abs(got - rho_wrong @ next_obs)))
+    assert err_right < TOL
+    assert err_wrong > 10 * TOL, f"polar-vector torque should fail under y→-y, error {err_wrong:.2e}"
