@@ -18,7 +18,10 @@ def check_spec(spec: Spec) -> list[str]:
         if not is_homomorphism(rho, group):
             raise SymmetryError(f"{spec.source}: the {what} representation of {group.name} is not "
                                 "a homomorphism")
-    task.check_symmetry(group)
+    try:
+        task.check_symmetry(group)
+    except SymmetryError as exc:
+        raise SymmetryError(f"{spec.source}: {exc}") from None
     return [f"{spec.source}: ok",
             f"task {spec.task.name}: observation {spaces.obs_dim}-D "
             f"({', '.join(f'{f.name}:{f.kind}' for f in task.obs_layout.fields)}), "
