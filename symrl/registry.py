@@ -3,12 +3,15 @@
 A plugin module calls `register_task` / `register_agent` at import time with a frozen
 dataclass describing its parameters (validated from the spec) and a factory.  The shipped
 plugins live in `symrl.tasks` and `symrl.agents`; third-party packages add theirs through the
-entry-point groups `symrl.tasks` and `symrl.agents`.
+entry-point groups `symrl.tasks` and `symrl.agents`; unpackaged plugin modules load when named
+in the environment variable SYMRL_PLUGINS (comma-separated module names on sys.path), which
+also reaches sweep workers.
 """
 
 from __future__ import annotations
 
 import importlib
+import os
 import pkgutil
 from dataclasses import dataclass
 from importlib.metadata import entry_points
@@ -60,6 +63,9 @@ def _load_plugins() -> None:
         modules = [(f"{package}.{info.name}", importlib.import_module)
                    for info in pkgutil.iter_modules(pkg.__path__)]
         modules += [(ep.value, lambda _, ep=ep: ep.load()) for ep in entry_points(group=package)]
+        if package == "symrl.tasks":
+            extra = os.environ.get("SYMRL_PLUGINS", "")
+            modules += [(m.strip(), importlib.import_module) for m in extra.split(",") if m.strip()]
         for name, load in modules:
             try:
                 load(name)

@@ -8,11 +8,15 @@ from __future__ import annotations
 
 import concurrent.futures as futures
 import multiprocessing
+import os
 import re
 from dataclasses import dataclass
 from typing import Any, Sequence
 
 from symrl.errors import SpecError
+
+
+PASSED_ENV = ("SYMRL_PLUGINS", "PYTHONPATH", "MUJOCO_GL")  # what Ray workers must see too
 
 
 @dataclass(frozen=True)
@@ -71,8 +75,10 @@ def run_ray(grid: Sequence[Job], address: str | None, workers: int) -> list[dict
         raise SpecError("--backend ray needs Ray: pip install 'symrl[ray]'") from None
     started_here = not ray.is_initialized()
     if started_here:
+        env_vars = {k: os.environ[k] for k in PASSED_ENV if k in os.environ}
         ray.init(address=address, num_cpus=None if address else workers,
-                 include_dashboard=False, log_to_driver=False)
+                 include_dashboard=False, log_to_driver=False,
+                 runtime_env={"env_vars": env_vars} if env_vars else None)
     try:
         remote = ray.remote(num_cpus=1)(run_job)
         return ray.get([remote.remote(job) for job in grid])

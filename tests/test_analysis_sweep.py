@@ -1,0 +1,73 @@
+"""Sweeps (local pool and Ray) write run directories that plot, table and eval can read."""
+
+import os
+import textwrap
+from pathlib import Path
+
+import pytest
+
+import fake_plugins  # noqa: F401
+from symrl import rundir
+from symrl.analysis import curves, expand_run_dirs, plot, table
+from symrl.cli import main
+from symrl.errors import SpecError
+from symrl.sweep import jobs, parse_seeds, run_local, run_ray
+
+TESTS = Path(__file__).parent
+SPEC = """
+task: {name: fake_point}
+group: R4
+agent: {name: sac_obs, params: {batch_size: 8}}
+train: {env_steps: 120, demos: 0, warmup_steps: 30, eval_every: 60, checkpoint_every: 60}
+eval: {episodes: 2}
+"""
+
+
+@pytest.fixture
+def plugin_env(monkeypatch):
+    """Workers (processes, Ray) find the test plugins through SYMRL_PLUGINS and PYTHONPATH."""
+    monkeypatch.setenv("SYMRL_PLUGINS", "fake_plugins")
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(TESTS), os.environ.get("PYTHONPATH", "")]))
+
+
+def spec_file(tmp_path):
+    path = tmp_path / "point.yaml"
+    path.write_text(textwrap.dedent(SPEC))
+    return str(path)
+
+
+def test_parse_seeds():
+    assert parse_seeds("0-5") == [0, 1, 2, 3, 4, 5]
+    assert parse_seeds("1,3, 7") == [1, 3, 7]
+    with pytest.raises(SpecError):
+        parse_seeds("a-b")
+
+
+def test_local_sweep_then_plot_table_and_eval(tmp_path, plugin_env, capsys):
+    grid = jobs([spec_file(tmp_path)], ["sac_obs", "rsac"], [0, 1], None,
+                ["agent.params.batch_size=4"], str(tmp_path / "runs"))
+    results = run_local(grid, workers=2)
+    assert len(results) == 4 and all(r["env_steps"] >= 120 for r in results)
+    runs = expand_run_dirs([str(tmp_path / "runs")])
+    assert {r.parent.name for r in runs} == {"sac_obs", "rsac"} and len(runs) == 4
+    data = curves(runs)
+    assert set(data) == {("point", "sac_obs"), ("point", "rsac")}
+    assert all(n == 2 for *_, n in data.values())        # two seeds each
+    png = plot(runs, tmp_path / "fig.png")
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
+    lines = table(runs)
+    assert len(lines) == 3 and "rsac" in lines[1] + lines[2]
+    assert main(["eval", str(runs[0]), "--spec", spec_file(tmp_path), "-n", "3"]) == 0
+    assert "success" in capsys.readouterr().out
+
+
+def test_ray_sweep_writes_the_same_run_directories(tmp_path, plugin_env):
+    pytest.importorskip("ray")
+    grid = jobs([spec_file(tmp_path)], ["sac_obs"], [0], None, [], str(tmp_path / "ray_runs"))
+    results = run_ray(grid, address=None, workers=1)
+    run = Path(results[0]["run_dir"])
+    assert run == tmp_path / "ray_runs" / "point" / "sac_obs" / "seed0"
+    assert (run / rundir.METRICS_FILE).exists() and (run / rundir.POLICY_FILE).exists()
+    # the same grid point run locally resumes the finished run instead of training again
+    again = run_local(grid, workers=1)
+    assert again[0]["env_steps"] == results[0]["env_steps"]
