@@ -17,7 +17,10 @@ from symrl.tasks.peg_in_hole import task as tsk
 
 PRESS_FORCE_N = 1.0           # target contact force while sliding (light: friction tilts the peg)
 LEAD_M = 0.01                 # while sliding the flange leads the peg end by at most this
-JAM_FORCE_N = 15.0            # pushing this hard without progress: back off
+OVERSHOOT_M = 0.003           # ... aiming this far past the hole centre
+OVER_HOLE_M = 0.0015          # peg end this close to the hole axis at the surface: insert
+JAM_FORCE_N = 15.0            # pushing this hard inside the hole: back off
+RIM_FORCE_N = 6.0             # pushing this hard before the peg dropped in: it sits on the rim
 DROPPED_M = 0.003             # peg end this far below the surface: it is in the hole
 ACTION_NOISE = 0.03
 
@@ -33,10 +36,10 @@ class ScriptedExpert:
     def _new_episode(self, start_xy: np.ndarray, hole_radius: float) -> None:
         rng = self._rng
         self._phase = "approach"
-        self._pause = 0.0 if self._fast else rng.uniform(0.2, 0.32)
-        self._v_down = 1.0 if self._fast else rng.uniform(0.35, 0.55)
-        self._v_slide = 0.5 if self._fast else rng.uniform(0.2, 0.3)
-        self._v_insert = 0.8 if self._fast else rng.uniform(0.25, 0.4)
+        self._pause = 0.0 if self._fast else rng.uniform(0.3, 0.4)
+        self._v_down = 0.7 if self._fast else rng.uniform(0.3, 0.45)
+        self._v_slide = 0.3 if self._fast else rng.uniform(0.15, 0.25)
+        self._v_insert = 0.5 if self._fast else rng.uniform(0.25, 0.4)
         # Touch the plate between the start and the hole, with the peg end just outside the rim.
         direction = start_xy / max(float(np.linalg.norm(start_xy)), 1e-9)
         reach = max(float(np.linalg.norm(start_xy)) * rng.uniform(0.4, 0.9), hole_radius + 0.004)
@@ -54,19 +57,29 @@ class ScriptedExpert:
         touching = physics.data.ncon > 0   # privileged: MuJoCo's active contacts
         if self._phase == "approach" and (touching or end[2] < DROPPED_M):
             self._phase = "slide"
-        if end[2] < -DROPPED_M:
+        if end[2] < -DROPPED_M or (np.linalg.norm(end[:2]) < OVER_HOLE_M and end[2] < DROPPED_M):
             self._phase = "insert"
+        if self._phase == "insert" and end[2] > -DROPPED_M and force[2] < -RIM_FORCE_N:
+            self._phase = "slide"   # pressing on the rim: back off, slide on, try again
+            return np.array([0.0, 0.0, 0.3])
         if self._phase == "approach":
             a_xy = (self._touch - end[:2]) / tsk.ACTION_STEP_M
             a_z = (-0.005 - end[2]) / tsk.ACTION_STEP_M
             a = np.array([*_cap(a_xy, self._v_down), np.clip(a_z, -self._v_down, self._v_down)])
         elif self._phase == "slide":
-            desired = end[:2] + _cap(-end[:2], LEAD_M)
-            a_xy = _cap((desired - target[:2]) / tsk.ACTION_STEP_M, self._v_slide)
+            # Lead towards the hole, aiming a little past its centre so the peg keeps moving.
+            to_hole = -end[:2] / max(float(np.linalg.norm(end[:2])), 1e-9)
+            lead = min(LEAD_M, float(np.linalg.norm(end[:2])) + OVERSHOOT_M)
+            a_xy = _cap((end[:2] + to_hole * lead - target[:2]) / tsk.ACTION_STEP_M, self._v_slide)
             a_z = np.clip(-0.03 * (force[2] + PRESS_FORCE_N), -0.2, 0.2)
+            if np.linalg.norm(target[:2] - end[:2]) > 0.9 * lead:
+                a_z = 0.05   # stuck by friction, the peg bending: press less until it slides
             a = np.array([*a_xy, a_z])
         else:
-            a_xy = _cap(-target[:2] / tsk.ACTION_STEP_M, 0.3)   # flange over the hole: upright peg
+            # Before it drops: flange a little past the axis so the peg end swings onto it;
+            # then keep the flange over the hole (an upright peg).
+            desired = -_cap(end[:2], OVERSHOOT_M) if end[2] > -DROPPED_M else np.zeros(2)
+            a_xy = _cap((desired - target[:2]) / tsk.ACTION_STEP_M, 0.3)
             a_z = 0.3 if force[2] < -JAM_FORCE_N else -self._v_insert
             a = np.array([*a_xy, a_z])
         a = a + self._rng.normal(0.0, ACTION_NOISE, 3) * (not self._fast)

@@ -167,6 +167,10 @@ class PegInHoleEnv(control.Environment):
         self.diverged = False
         return super().reset()
 
+    def state_observation(self) -> np.ndarray:
+        """The privileged 9-D state observation of the current physics state (for demos)."""
+        return state_observation(self.physics)
+
     def step(self, action: np.ndarray) -> dm_env.TimeStep:
         try:
             return super().step(action)
