@@ -73,6 +73,8 @@ class PegInHoleConfig:
     expert_style: Literal["human", "fast"] = "human"
 
     def __post_init__(self) -> None:
+        if self.clearance_m <= 0:
+            raise SpecError(f"params.clearance_m: expected > 0 (the peg must fit), got {self.clearance_m}")
         if self.part == "custom" and self.shape is None:
             raise SpecError("params.shape: part 'custom' needs a shape {kind: polygon|circle|outline, ...}")
         if self.part != "custom" and self.shape is not None:

@@ -101,7 +101,7 @@ def build_mjcf(config: PegInHoleConfig, geo: Geometry) -> mjcf.RootElement:
     root.asset.add("material", name="peg", rgba=(0.9, 0.5, 0.2, 1))
     wb = root.worldbody
     wb.add("light", pos=(0.3, -0.3, 0.8), dir=(-0.3, 0.3, -0.8), diffuse=(0.8, 0.8, 0.8))
-    wb.add("camera", name="front", pos=(0.0, -0.35, 0.22), xyaxes=(1, 0, 0, 0, 0.5, 0.87))
+    wb.add("camera", name="front", pos=(0.0, -0.42, 0.26), xyaxes=(1, 0, 0, 0, 0.5, 0.87))
     depth = config.hole_depth_m
     wb.add("geom", name="hole_bottom", type="plane", size=(0.3, 0.3, 0.01), pos=(0, 0, -depth),
            material="grid")
