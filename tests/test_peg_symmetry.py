@@ -132,3 +132,35 @@ def test_torque_as_polar_vector_fails_under_reflection(tasks):
         err_wrong = max(err_wrong, np.max(np.abs(got - rho_wrong @ next_obs)))
     assert err_right < TOL
     assert err_wrong > 10 * TOL, f"polar-vector torque should fail under y→-y, error {err_wrong:.2e}"
+
+
+@pytest.mark.parametrize("name", ["square", "hexagon", "cross", "triangle"])
+def test_one_step_equivariance_under_heavy_pressing(tasks, name):
+    """Press the peg onto the plate (up to ~190 N) and drag it sideways: far beyond the 25 N
+    penalty threshold, the one-step map is still equivariant for every element."""
+    task = tasks[name]
+    group = load_group(PARTS[name][1])
+    rho_obs = representation(task.obs_layout, group)
+    rho_act = representation(task.action_layout, group)
+    env = task.make_env(2)
+    env.reset()
+    m, d = env.physics.model._model, env.physics.data._data
+    spec = mujoco.mjtState.mjSTATE_INTEGRATION
+    plan = [np.array([0.1, 0.3, -0.6])] * 25 + [np.array([0.4, -0.2, -0.3])] * 10
+    worst, peak = 0.0, 0.0
+    for t, action in enumerate(plan):
+        state = np.empty(mujoco.mj_stateSize(m, spec))
+        mujoco.mj_getState(m, d, state, spec)
+        ts = env.step(action)
+        next_obs = ts.observation.copy()
+        peak = max(peak, np.linalg.norm(next_obs[3:6]) * tsk.FORCE_SCALE_N)
+        if t >= 15 and t % 3 == 0:
+            for i in range(group.order):
+                got = _step_from(env, state, group.matrices[i], rho_act[i] @ action)
+                worst = max(worst, np.max(np.abs(got - rho_obs[i] @ next_obs)))
+            mujoco.mj_setState(m, d, state, spec)
+            env.step(action)   # back on the original trajectory
+        if ts.last():
+            break
+    assert peak > 50.0, f"the test should reach heavy contact, peak |f| = {peak:.1f} N"
+    assert worst < TOL, f"{name}: one-step error {worst:.2e} under heavy pressing"
