@@ -57,7 +57,7 @@ PART_GROUPS: dict[str, str] = {"triangle": "FxR3", "square": "FxyR4", "pentagon"
 
 @dataclass(frozen=True)
 class PegInHoleConfig:
-    """Peg-in-hole with a soft wrist (see tasks/peg_in_hole/README-like docstrings per module)."""
+    """Peg-in-hole with a soft wrist; the interface is documented in `task.py`, the model in `model.py`."""
 
     part: PartName = "square"
     shape: ShapeConfig | None = None
