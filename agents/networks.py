@@ -133,12 +133,55 @@ class MLP(hk.Module):
 
 # ------------------------------------------------------------------ recurrent core
 
-def _lstm_step(carry, xw_t, w_h):
+def _lstm_gates(carry, xw_t, w_h):
     h, c = carry
     i, f, g, o = jnp.split(xw_t + h @ w_h, 4, axis=-1)
-    c = jax.nn.sigmoid(f) * c + jax.nn.sigmoid(i) * jnp.tanh(g)
-    h = jax.nn.sigmoid(o) * jnp.tanh(c)
-    return (h, c), h
+    i, f, g, o = jax.nn.sigmoid(i), jax.nn.sigmoid(f), jnp.tanh(g), jax.nn.sigmoid(o)
+    c = f * c + i * g
+    h = o * jnp.tanh(c)
+    return (h, c), (h, c, i, f, g, o)
+
+
+@jax.custom_vjp
+def lstm_scan(xw: jax.Array, w_h: jax.Array, h0: jax.Array, c0: jax.Array):
+    """LSTM over precomputed input projections xw (T, B, 4H): returns (hs (T, B, H), (h_T, c_T)).
+
+    Hand-written backward: the reverse scan only propagates dz_t and dh_{t−1} = dz_t·W_hᵀ; the
+    weight gradient is one matmul over all steps afterwards (autodiff would accumulate a
+    rank-B update of W_h inside every step, which dominated the update time).
+    """
+    (h, c), (hs, *_) = jax.lax.scan(lambda cr, x: _lstm_gates(cr, x, w_h), (h0, c0), xw)
+    return hs, (h, c)
+
+
+def _lstm_scan_fwd(xw, w_h, h0, c0):
+    (h, c), saved = jax.lax.scan(lambda cr, x: _lstm_gates(cr, x, w_h), (h0, c0), xw)
+    return (saved[0], (h, c)), (w_h, h0, c0, saved)
+
+
+def _lstm_scan_bwd(res, cotangents):
+    w_h, h0, c0, (hs, cs, i, f, g, o) = res
+    d_hs, (d_h_last, d_c_last) = cotangents
+    c_prev = jnp.concatenate([c0[None], cs[:-1]])
+    h_prev = jnp.concatenate([h0[None], hs[:-1]])
+
+    def back(carry, t_slice):
+        dh_next, dc_next = carry
+        d_h_t, c_t, c_p, i_t, f_t, g_t, o_t = t_slice
+        dh = d_h_t + dh_next
+        tc = jnp.tanh(c_t)
+        dc = dc_next + dh * o_t * (1.0 - tc ** 2)
+        dz = jnp.concatenate([dc * g_t * i_t * (1.0 - i_t), dc * c_p * f_t * (1.0 - f_t),
+                              dc * i_t * (1.0 - g_t ** 2), dh * tc * o_t * (1.0 - o_t)], -1)
+        return (dz @ w_h.T, dc * f_t), dz
+
+    (dh0, dc0), dz = jax.lax.scan(back, (d_h_last, d_c_last),
+                                  (d_hs, cs, c_prev, i, f, g, o), reverse=True)
+    d_w_h = jnp.einsum("tbh,tbk->hk", h_prev, dz)
+    return dz, d_w_h, dh0, dc0
+
+
+lstm_scan.defvjp(_lstm_scan_fwd, _lstm_scan_bwd)
 
 
 def _gru_step(carry, xw_t, w_h, b_h):
@@ -172,11 +215,10 @@ class RecurrentCore(hk.Module):
         xw = jnp.swapaxes(self.input(x), 0, 1)           # time-major, all steps in one matmul
         w_h = self.recurrent.weight()
         if self.kind == "lstm":
-            step = lambda c, x_t: _lstm_step(c, x_t, w_h)
+            hs, carry = lstm_scan(xw, w_h, *carry)
         else:
             b_h = self.recurrent.bias()
-            step = lambda c, x_t: _gru_step(c, x_t, w_h, b_h)
-        carry, hs = jax.lax.scan(step, carry, xw)
+            carry, hs = jax.lax.scan(lambda c, x_t: _gru_step(c, x_t, w_h, b_h), carry, xw)
         return jnp.swapaxes(hs, 0, 1), carry
 
 

@@ -1,0 +1,97 @@
+"""Milliseconds per jitted update for every agent, at the paper and the cpu configuration.
+
+    XLA_FLAGS=--xla_cpu_multi_thread_eigen=true /work/venv/bin/python benchmarks/agent_update_speed.py
+    … [--profile paper|cpu] [--agents rsac,rsac_aug_aux] [--repeats 5]
+
+Paper: 32 episodes × 200 steps, FxyR4 (|G| = 8), LSTM 128, all copies.  cpu: the documented
+cheaper profile (see benchmarks/results/agent_update_speed.md).  Compile time is reported
+separately from the steady-state time (median of `repeats` calls after one warm-up).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import time
+
+import jax
+import numpy as np
+
+from symrl.api import Batch, Spaces
+from symrl.groups import load_group
+from symrl.agents import rsac, rsac_equi, sac
+from symrl.reps import Layout
+
+PROFILES = {"paper": dict(batch_size=32, seq_len=200),
+            "cpu": dict(batch_size=16, seq_len=64, group_samples=4)}
+REFERENCE_S = {"rsac": 0.19, "rsac_aug_aux": 1.6}     # PyTorch reference, this machine
+# imported directly (not via the registry) so the benchmark needs no task plugin
+AGENTS = {"sac_obs": (sac.SACConfig, sac.make_sac), "rsac": (rsac.RSACConfig, rsac.make_rsac),
+          "rsac_aug": (rsac.RSACAugConfig, rsac.make_rsac),
+          "rsac_aux": (rsac.RSACAuxConfig, rsac.make_rsac),
+          "rsac_aug_aux": (rsac.RSACAugAuxConfig, rsac.make_rsac),
+          "rsac_equi": (rsac_equi.RSACEquiConfig, rsac_equi.make_rsac_equi)}
+OBS = Layout.of([("tip", "vector", 3), ("force", "vector", 3), ("torque", "pseudovector", 3)])
+ACT = Layout.of([("delta", "vector", 3)])
+
+
+def peg_spaces(group: str = "FxyR4") -> Spaces:
+    return Spaces.build(OBS, ACT, load_group(group))
+
+
+def random_batch(spaces: Spaces, batch: int, steps: int, seed: int = 0) -> Batch:
+    rng = np.random.default_rng(seed)
+    f32 = lambda x: np.asarray(x, np.float32)
+    return Batch(f32(rng.normal(size=(batch, steps + 1, spaces.obs_dim))),
+                 f32(rng.uniform(-1, 1, (batch, steps, spaces.action_dim))),
+                 f32(rng.random((batch, steps)) < 0.01), np.ones((batch, steps), np.float32),
+                 np.ones((batch, steps), np.float32))
+
+
+def time_agent(name: str, profile: str, repeats: int) -> tuple[float, float]:
+    """(compile seconds, median seconds per update)."""
+    config_cls, factory = AGENTS[name]
+    fields = {f.name for f in dataclasses.fields(config_cls)}
+    params = {k: v for k, v in PROFILES[profile].items() if k in fields}
+    config = config_cls(**params)
+    spaces = peg_spaces()
+    agent = factory(config, spaces)
+    batch = random_batch(spaces, config.batch_size, config.seq_len)
+    if name == "sac_obs":   # same number of transitions as the recurrent agents
+        batch = random_batch(spaces, PROFILES[profile]["batch_size"], PROFILES[profile]["seq_len"])
+    state = agent.init(jax.random.PRNGKey(0))
+    t0 = time.perf_counter()
+    compiled = agent.update.lower(state, batch).compile()
+    compile_s = time.perf_counter() - t0
+    state, metrics = compiled(state, batch)
+    jax.block_until_ready(metrics)
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        state, metrics = compiled(state, batch)
+        jax.block_until_ready(metrics)
+        times.append(time.perf_counter() - t0)
+    return compile_s, float(np.median(times))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--profile", choices=[*PROFILES, "all"], default="all")
+    parser.add_argument("--agents", default=",".join(AGENTS))
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+    profiles = list(PROFILES) if args.profile == "all" else [args.profile]
+    print(f"jax {jax.__version__}, devices {jax.devices()}")
+    print("| profile | agent | compile s | ms / update | reference ms |")
+    print("|---|---|---|---|---|")
+    for profile in profiles:
+        for name in args.agents.split(","):
+            compile_s, step_s = time_agent(name, profile, args.repeats)
+            ref = REFERENCE_S.get(name) if profile == "paper" else None
+            ref_txt = f"{ref * 1e3:.0f}" if ref else "–"
+            print(f"| {profile} | {name} | {compile_s:.1f} | {step_s * 1e3:.1f} | {ref_txt} |",
+                  flush=True)
+
+
+if __name__ == "__main__":
+    main()
