@@ -10,18 +10,20 @@ from __future__ import annotations
 import fcntl
 import hashlib
 import json
+import math
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-
+from symrl import demos
 from symrl.buffer import Episode
 from symrl.config import to_plain
 from symrl.errors import DataError
 from symrl.spec import Spec
 
 DEMO_SEED = 0
+SPARE = 1.15   # generate this many more than asked: only successful episodes are used
 
 
 def cache_dir(spec: Spec, runs_root: Path) -> Path:
@@ -32,7 +34,6 @@ def cache_dir(spec: Spec, runs_root: Path) -> Path:
 
 def demos_for_run(task: Any, spec: Spec, observation: str, runs_root: Path) -> list[Episode]:
     """`spec.train.demos` expert episodes, as buffer episodes of the agent's observation kind."""
-    from symrl import demos  # TEMP until symrl/demos.py lands
     n = spec.train.demos
     if spec.train.demo_dir:
         folder = Path(spec.train.demo_dir)
@@ -46,11 +47,13 @@ def demos_for_run(task: Any, spec: Spec, observation: str, runs_root: Path) -> l
                 if task.expert(DEMO_SEED) is None:
                     raise DataError(f"{spec.source}: train.demos: task {spec.task.name!r} has no "
                                     "expert; set train.demos: 0 and train.warmup_steps, or demo_dir")
-                demos.generate_demos(task, n, folder, seed=DEMO_SEED)
+                demos.generate_demos(task, math.ceil(n * SPARE) + 2, folder, seed=DEMO_SEED)
     obs_dim = task.state_dim if observation == "state" else task.obs_layout.dim
-    loaded = demos.load_demos(folder, task.obs_layout.dim, task.action_layout.dim)
+    loaded = [d for d in demos.load_demos(folder, task.obs_layout.dim, task.action_layout.dim)
+              if d.discounts[-1] == 0.0 and d.rewards[-1] > 0.0]
     if len(loaded) < n:
-        raise DataError(f"{folder}: {len(loaded)} demonstrations, the spec asks for {n} (train.demos)")
+        raise DataError(f"{folder}: {len(loaded)} successful demonstrations, the spec asks for {n} "
+                        "(train.demos)")
     out = []
     for demo in loaded[:n]:
         obs = demo.state if observation == "state" else demo.obs

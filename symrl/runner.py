@@ -95,8 +95,9 @@ class Rollout:
 
 def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], np.ndarray],
             reset: Callable[[], None] = lambda: None) -> Rollout:
-    """One episode.  A diverging simulation (PhysicsError or a non-finite observation) ends the
-    episode as a truncation and drops the broken step; it is reported, never raised."""
+    """One episode.  A diverging simulation (PhysicsError, a non-finite observation, or the env's
+    own `diverged` flag) ends the episode and drops the broken step: it is reported, never raised,
+    and never stored as a terminal transition."""
     ts = env.reset()
     reset()
     obs, actions, rewards, discounts = [flat_obs(ts.observation)], [], [], []
@@ -111,8 +112,8 @@ def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], 
                 raise
             diverged = True
             break
-        if not np.all(np.isfinite(next_obs)):
-            diverged = True
+        if getattr(env, "diverged", False) or not np.all(np.isfinite(next_obs)):
+            diverged = True  # tasks that catch their own instability say so with env.diverged
             break
         obs.append(next_obs)
         actions.append(action)
