@@ -28,6 +28,7 @@ class Task(Protocol):
     check_symmetry(group): raise SymmetryError naming the first element that is not a symmetry.
     expert(seed): a privileged scripted policy for demonstrations, or None when the task has none;
       it is called as policy(env) -> action after each time step and may read the env's state.
+    A task whose env has MuJoCo `physics` may also implement `PhysicsSymmetry`.
     """
 
     obs_layout: Layout
@@ -40,6 +41,18 @@ class Task(Protocol):
     def check_symmetry(self, group: FiniteGroup) -> None: ...
 
     def expert(self, seed: int) -> Callable[[dm_env.Environment], np.ndarray] | None: ...
+
+
+class PhysicsSymmetry(Protocol):
+    """Optional, for `symrl.testing.assert_task_symmetry`: the group's action on the simulator.
+
+    transform_physics_state(physics, g): replace the state of `physics` (an env's MuJoCo
+    physics) by its image under the group matrix g (group.dim × group.dim), in place, then
+    recompute derived quantities (physics.forward()).  It must move everything the next step
+    depends on: qpos, qvel, warm-start accelerations, controls.
+    """
+
+    def transform_physics_state(self, physics: Any, g: np.ndarray) -> None: ...
 
 
 @dataclass(frozen=True)
