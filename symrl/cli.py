@@ -122,7 +122,8 @@ def cmd_table(args: argparse.Namespace) -> int:
 
 def cmd_replay(args: argparse.Namespace) -> int:
     from symrl.policy import TrainedPolicy
-    print(TrainedPolicy(args.run).record(Path(args.out), seed=args.seed))
+    print(TrainedPolicy(args.run).record(Path(args.out), seed=args.seed, width=args.width,
+                                         height=args.height))
     return 0
 
 
@@ -206,6 +207,8 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("run", help="a run directory")
     rp.add_argument("-o", "--out", required=True, help="output .mp4 (or .gif)")
     rp.add_argument("--seed", type=int, default=0)
+    rp.add_argument("--width", type=int, default=480)
+    rp.add_argument("--height", type=int, default=360)
     sw = sub.add_parser("sweep", help="run a grid of specs × agents × seeds",
                         description="Run every combination on a local process pool (default) or Ray.")
     sw.add_argument("specs", nargs="+", help="spec files or shipped spec names")

@@ -25,12 +25,13 @@ class PointConfig:
     step_size: float = field(default=0.1, metadata={"gt": 0.0})
     goal_radius: float = field(default=0.15, metadata={"gt": 0.0})
     max_steps: int = field(default=30, metadata={"min": 1})
+    diverge_every: int = field(default=0, metadata={"min": 0})   # every k-th episode blows up
 
 
 class PointEnv(dm_env.Environment):
     def __init__(self, config: PointConfig, seed: int, observation: str):
         self.config, self.random, self.observation = config, np.random.default_rng(seed), observation
-        self.pos, self.t = np.zeros(2), 0
+        self.pos, self.t, self.episodes = np.zeros(2), 0, 0
 
     def _obs(self) -> np.ndarray:
         return np.concatenate([self.pos, [np.linalg.norm(self.pos)]]).astype(np.float32)
@@ -39,6 +40,7 @@ class PointEnv(dm_env.Environment):
         angle = self.random.uniform(0, 2 * np.pi)
         self.pos = self.config.start_radius * np.array([np.cos(angle), np.sin(angle)])
         self.t = 0
+        self.episodes += 1
         return dm_env.restart(self._obs())
 
     def step(self, action) -> dm_env.TimeStep:
@@ -46,6 +48,9 @@ class PointEnv(dm_env.Environment):
         a = a / max(1.0, float(np.linalg.norm(a)))
         self.pos = self.pos + self.config.step_size * a
         self.t += 1
+        k = self.config.diverge_every
+        if k and self.episodes % k == 0 and self.t == 3:
+            self.pos = np.full(2, np.nan)   # a simulated instability
         if np.linalg.norm(self.pos) < self.config.goal_radius:
             return dm_env.termination(1.0, self._obs())
         if self.t >= self.config.max_steps:

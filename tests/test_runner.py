@@ -5,7 +5,7 @@ import textwrap
 
 import pytest
 
-import fake_plugins  # noqa: F401  (registers fake_point)
+from tests import fake_plugins  # noqa: F401  (registers the test-only plugins)
 from symrl import rundir
 from symrl.errors import DataError
 from symrl.runner import Runner
@@ -93,3 +93,13 @@ def test_nothing_to_learn_from_is_an_error(tmp_path):
     path = spec_file(tmp_path, SPEC.replace("warmup_steps: 60", "warmup_steps: 0"))
     with pytest.raises(Exception, match="nothing to learn from"):
         Runner(load_spec(path), run_dir=tmp_path / "r", quiet=True).run()
+
+
+def test_diverging_episodes_are_counted_and_training_goes_on(tmp_path):
+    text = SPEC.replace("task: {name: fake_point}", "task: {name: fake_point, params: {diverge_every: 2}}")
+    runner = Runner(load_spec(spec_file(tmp_path, text)), run_dir=tmp_path / "r", quiet=True)
+    history = runner.run()
+    assert history[-1]["env_steps"] >= 300 and history[-1]["diverged_episodes"] >= 3
+    assert runner.buffer.obs[: len(runner.buffer)].max() < 1e3      # no broken step was stored
+    import numpy as np
+    assert np.isfinite(runner.buffer.obs).all()

@@ -1,0 +1,50 @@
+"""Every shipped spec validates, proves its symmetry and runs end to end with a tiny budget."""
+
+from pathlib import Path
+
+import pytest
+
+from symrl.cli import main
+from symrl.policy import TrainedPolicy
+from symrl.spec import load_spec
+
+SPECS = sorted(p.stem for p in (Path(__file__).parents[1] / "specs").glob("*.yaml"))
+PEG_SPECS = [s for s in SPECS if not s.startswith("cartpole")]
+TINY = ["--profile", "quick", "--set", "train.env_steps=40", "--set", "train.demos=2",
+        "--set", "train.eval_every=40", "--set", "eval.episodes=1", "--quiet"]
+
+
+@pytest.mark.parametrize("name", SPECS)
+def test_shipped_spec_checks(name, capsys):
+    assert main(["check", name]) == 0
+    assert "proven a symmetry" in capsys.readouterr().out
+
+
+def test_paper_specs_use_the_papers_demos_and_best_groups():
+    expected = {"triangle_R3": ("R3", 100), "square_FxyR4": ("FxyR4", 100),
+                "pentagon_R5": ("R5", 200), "hexagon_R6": ("R6", 200), "round_FxyR4": ("FxyR4", 100)}
+    for name, (group, demos) in expected.items():
+        spec = load_spec(name)
+        assert (spec.group.name, spec.train.demos, spec.agent.name) == (group, demos, "rsac_aug_aux")
+
+
+@pytest.mark.parametrize("name", PEG_SPECS)
+def test_shipped_peg_spec_runs_end_to_end(name, tmp_path, capsys):
+    assert main(["run", name, *TINY, "--runs-root", str(tmp_path)]) == 0
+    run = tmp_path / name / "rsac_aug_aux" / "seed0"
+    assert (run / "metrics.csv").exists() and (run / "learning_curve.png").exists()
+    assert "learning curve" in capsys.readouterr().out
+
+
+def test_generalisation_and_replay(tmp_path, capsys):
+    """A triangle policy evaluated on the pentagon (the paper's study), and its video."""
+    assert main(["run", "triangle_R3", *TINY, "--agent", "rsac", "--runs-root", str(tmp_path)]) == 0
+    run = tmp_path / "triangle_R3" / "rsac" / "seed0"
+    result = TrainedPolicy(run).evaluate(load_spec("pentagon_R5"), episodes=2)
+    assert result["episodes"] == 2 and 0.0 <= result["success_rate"] <= 1.0
+    assert main(["eval", str(run), "--spec", "pentagon_R5", "-n", "1"]) == 0
+    assert "pentagon_R5" in capsys.readouterr().out
+    assert main(["replay", str(run), "-o", str(tmp_path / "policy.mp4"),
+                 "--width", "96", "--height", "72"]) == 0
+    video = Path(capsys.readouterr().out.strip())
+    assert video.exists() and video.stat().st_size > 1000
