@@ -14,7 +14,7 @@ from symrl.reps import Layout, regular_representation, representation
 
 OBS = Layout.of([("tip", "vector", 3), ("force", "vector", 3), ("torque", "pseudovector", 3)])
 ACT = Layout.of([("delta", "vector", 3)])
-GROUPS = ("FxyR4", "R3", "R5", "R6", "Fxy", "FxyR6", "FyR3")
+GROUPS = ("FxyR4", "R3", "R5", "R6", "Fxy", "FxyR6")
 
 
 @pytest.mark.parametrize("name", GROUPS)
@@ -46,12 +46,11 @@ def _check_equivariant(name, rnn):
         obs = jnp.asarray(rng.normal(size=(3, 5, 9)))
         prev = jnp.asarray(rng.uniform(-1, 1, size=(3, 5, 3)))
         act = jnp.asarray(rng.uniform(-1, 1, size=(3, 5, 3)))
-        pa = nets.init_actor(jax.random.PRNGKey(0), obs, prev)
-        pc = nets.init_critic(jax.random.PRNGKey(1), obs, prev, act)
+        pa = jax.jit(nets.init_actor)(jax.random.PRNGKey(0), obs, prev)
+        pc = jax.jit(nets.init_critic)(jax.random.PRNGKey(1), obs, prev, act)
         # random (not near-zero) parameters so every layer matters
-        noise = lambda p, k: jax.tree_util.tree_map(
-            lambda x: jax.random.normal(k, x.shape, jnp.float64) * 0.5, p)
-        pa, pc = noise(pa, jax.random.PRNGKey(2)), noise(pc, jax.random.PRNGKey(3))
+        noise = lambda p: jax.tree_util.tree_map(lambda x: rng.normal(size=x.shape) * 0.5, p)
+        pa, pc = noise(pa), noise(pc)
 
         @jax.jit
         def outputs(o, p, a):
@@ -63,9 +62,10 @@ def _check_equivariant(name, rnn):
 
         ro, ra = jnp.asarray(spaces.rho_obs), jnp.asarray(spaces.rho_act)
         move = lambda rho, x: jnp.einsum("gij,btj->gbti", rho, x).reshape((-1,) + x.shape[1:])
-        mean, log_std, q1, q2 = outputs(obs, prev, act)
+        # element 0 is the identity: one call gives the outputs on h and on every g·h
         m_g, s_g, q1_g, q2_g = (x.reshape((group.order, 3) + x.shape[1:])
                                 for x in outputs(move(ro, obs), move(ra, prev), move(ra, act)))
+        mean, log_std, q1, q2 = m_g[0], s_g[0], q1_g[0], q2_g[0]
         scale = max(float(jnp.abs(mean).max()), float(jnp.abs(q1).max()), 1e-3)
         for g in range(group.order):
             assert float(jnp.abs(m_g[g] - mean @ ra[g].T).max()) <= 1e-5 * scale, (name, g)

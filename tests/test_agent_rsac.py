@@ -1,0 +1,78 @@
+"""RSAC learner behaviour: what the actor loss sees, invariance from aux losses, memory."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from symrl.agents import sac_losses as L
+from symrl.agents.rsac import RSACAuxConfig, RSACConfig, make_rsac
+from symrl.agents.squash import sample_and_log_prob
+from symrl.api import Batch, Spaces
+from symrl.groups import load_group
+from symrl.reps import Layout
+from tests.fake_envs import CueMemory, episodes_to_batch, run_episode, scalar_spaces
+
+SMALL = dict(obs_embed=8, action_embed=8, rnn_hidden=16, hidden=(32, 32))
+
+
+def _peg_like_batch(b=6, t=8, seed=0):
+    rng = np.random.default_rng(seed)
+    f32 = lambda x: np.asarray(x, np.float32)
+    return Batch(f32(rng.normal(size=(b, t + 1, 9))), f32(rng.uniform(-1, 1, (b, t, 3))),
+                 f32(rng.normal(size=(b, t))), np.ones((b, t), np.float32),
+                 f32(np.arange(t)[None] < rng.integers(3, t + 1, (b, 1))))
+
+
+def _peg_spaces():
+    obs = Layout.of([("tip", "vector", 3), ("force", "vector", 3), ("torque", "pseudovector", 3)])
+    return Spaces.build(obs, Layout.of([("delta", "vector", 3)]), load_group("FxyR4"))
+
+
+def test_actor_loss_uses_the_critic_before_its_step():
+    agent = make_rsac(RSACConfig(**SMALL), _peg_spaces())
+    state, batch = agent.init(jax.random.PRNGKey(0)), _peg_like_batch()
+    new_state, metrics = agent.update(state, batch)
+    _, _, k_policy = jax.random.split(state["rng"], 3)
+    prev = jnp.concatenate([jnp.zeros_like(batch.actions[:, :1]), batch.actions], 1)
+    z, _ = agent.nets.actor_encode(state["actor"], batch.obs, prev, None)
+    mean, log_std = agent.nets.actor_head(state["actor"], z, batch.obs)
+    action, log_prob = sample_and_log_prob(mean, log_std, agent.bijector, k_policy)
+
+    def loss_with(critic):
+        zc, _ = agent.nets.critic_encode(critic, batch.obs, prev, None)
+        q1, q2 = agent.nets.critic_q(critic, zc[:, :-1], batch.obs[:, :-1], action[:, :-1])
+        return float(L.actor_loss(q1, q2, log_prob[:, :-1], jnp.exp(state["log_alpha"]),
+                                  batch.mask))
+
+    before, after = loss_with(state["critic"]), loss_with(new_state["critic"])
+    assert abs(before - after) > 1e-7                     # the critic did move
+    np.testing.assert_allclose(float(metrics["actor_loss"]), before, rtol=1e-5, atol=1e-7)
+
+
+def test_aux_loss_makes_the_critic_invariant():
+    spaces, batch = _peg_spaces(), _peg_like_batch()
+    # fit a critic with a negligible aux weight (so it is measured but not enforced) ...
+    loose = make_rsac(RSACAuxConfig(**SMALL, lr=3e-3, critic_aux_weight=1e-9), spaces)
+    state = loose.init(jax.random.PRNGKey(0))
+    for _ in range(150):
+        state, metrics = loose.update(state, batch)
+    start = float(metrics["critic_aux_loss"])
+    # ... then switch the aux loss on: the same critic becomes invariant
+    strict = make_rsac(RSACAuxConfig(**SMALL, lr=3e-3), spaces)
+    for _ in range(150):
+        state, metrics = strict.update(state, batch)
+    assert float(metrics["critic_aux_loss"]) < start / 10.0, (start, metrics["critic_aux_loss"])
+
+
+def test_rsac_learns_to_remember_a_cue():
+    env, agent = CueMemory(delay=2, seed=0), make_rsac(
+        RSACConfig(**SMALL, lr=3e-3, seq_len=3, batch_size=32, gamma=0.9), scalar_spaces(2, 1))
+    state, key, episodes = agent.init(jax.random.PRNGKey(0)), jax.random.PRNGKey(1), []
+    for it in range(400):
+        key, k = jax.random.split(key)
+        episodes.append(run_episode(env, agent, state, k))
+        idx = np.random.default_rng(it).integers(0, len(episodes), 32)
+        state, _ = agent.update(state, episodes_to_batch([episodes[i] for i in idx], 3))
+    returns = [run_episode(env, agent, state, jax.random.PRNGKey(i), True)["rewards"].sum()
+               for i in range(20)]
+    assert np.mean(returns) > 0.8, returns

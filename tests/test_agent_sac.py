@@ -1,0 +1,31 @@
+"""The MLP SAC agent learns a one-step bandit; the config validates its fields."""
+
+import jax
+import numpy as np
+import pytest
+
+from symrl.agents.sac import SACConfig, make_sac
+from symrl.agents.rsac import RSACAugConfig
+from symrl.errors import SpecError
+from tests.fake_envs import Bandit, episodes_to_batch, run_episode, scalar_spaces
+
+
+def test_sac_learns_a_bandit():
+    env, agent = Bandit(target=0.5), make_sac(SACConfig(lr=3e-3, hidden=(32, 32)), scalar_spaces(1, 1))
+    state, key, episodes = agent.init(jax.random.PRNGKey(0)), jax.random.PRNGKey(1), []
+    for it in range(300):
+        key, k = jax.random.split(key)
+        episodes.append(run_episode(env, agent, state, k))
+        idx = np.random.default_rng(it).integers(0, len(episodes), 64)
+        state, metrics = agent.update(state, episodes_to_batch([episodes[i] for i in idx], 1))
+    action = run_episode(env, agent, state, key, deterministic=True)["actions"][0, 0]
+    assert abs(action - 0.5) < 0.15, action
+    assert set(metrics) >= {"critic_loss", "actor_loss", "critic_aux_loss", "actor_aux_loss",
+                            "alpha", "entropy", "q_mean"}
+
+
+def test_configs_reject_bad_values():
+    with pytest.raises(SpecError, match="params.hidden"):
+        SACConfig(hidden=())
+    with pytest.raises(SpecError, match="params.group_samples"):
+        RSACAugConfig(group_samples=1)
