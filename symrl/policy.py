@@ -8,7 +8,7 @@ import numpy as np
 
 from symrl import checkpoint, rundir
 from symrl.errors import DataError
-from symrl.runner import build, flat_obs, observation_kind, rollout
+from symrl.runner import build, flat_obs, make_actor, observation_kind, rollout
 from symrl.spec import Spec, spec_from_data
 
 
@@ -30,18 +30,11 @@ class TrainedPolicy:
         self.key = jax.random.PRNGKey(0)
 
     def actor(self):
-        holder = {"carry": self.agent.initial_carry()}
-        zero = np.zeros(self.spaces.action_dim, np.float32)
+        return make_actor(self.agent, self.state, self.spaces.action_dim, self._next_key, True)
 
-        def act(obs: np.ndarray, prev: np.ndarray | None) -> np.ndarray:
-            self.key, sub = jax.random.split(self.key)
-            action, holder["carry"] = self.agent.act(self.state, holder["carry"], obs,
-                                                zero if prev is None else prev, sub, True)
-            return np.asarray(action)
-
-        def reset() -> None:
-            holder["carry"] = self.agent.initial_carry()
-        return act, reset
+    def _next_key(self):
+        self.key, sub = jax.random.split(self.key)
+        return sub
 
     def evaluate(self, spec: Spec | None = None, episodes: int = 20, seed: int = 12345) -> dict[str, float]:
         """Deterministic episodes on `spec`'s task (default: the run's own), e.g. another shape."""

@@ -126,6 +126,22 @@ def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], 
     return Rollout(episode, success, n, float(sum(rewards)), diverged)
 
 
+def make_actor(agent: Agent, state: Any, action_dim: int, next_key: Callable[[], Any],
+               deterministic: bool) -> tuple[Callable, Callable[[], None]]:
+    """An (obs, prev_action) -> action closure holding its recurrent carry, and its reset."""
+    holder = {"carry": agent.initial_carry()}
+    zero = np.zeros(action_dim, np.float32)
+
+    def act(obs: np.ndarray, prev: np.ndarray | None) -> np.ndarray:
+        action, holder["carry"] = agent.act(state, holder["carry"], obs,
+                                            zero if prev is None else prev, next_key(), deterministic)
+        return np.asarray(action)
+
+    def reset() -> None:
+        holder["carry"] = agent.initial_carry()
+    return act, reset
+
+
 @dataclass
 class Counters:
     env_steps: int = 0
@@ -175,19 +191,7 @@ class Runner:
         return sub
 
     def policy(self, env_state: Any, deterministic: bool) -> tuple[Callable, Callable[[], None]]:
-        """A (obs, prev_action) -> action closure with its own recurrent carry, and its reset."""
-        holder = {"carry": self.agent.initial_carry()}
-        zero = np.zeros(self.spaces.action_dim, np.float32)
-
-        def act(obs: np.ndarray, prev: np.ndarray | None) -> np.ndarray:
-            action, holder["carry"] = self.agent.act(env_state, holder["carry"], obs,
-                                                zero if prev is None else prev,
-                                                self._next_key(), deterministic)
-            return np.asarray(action)
-
-        def reset() -> None:
-            holder["carry"] = self.agent.initial_carry()
-        return act, reset
+        return make_actor(self.agent, env_state, self.spaces.action_dim, self._next_key, deterministic)
 
     def evaluate(self) -> dict[str, float]:
         act, reset = self.policy(self.state, deterministic=True)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from tests import fake_plugins  # noqa: F401  (registers the test-only plugins)
+import fake_plugins  # noqa: F401  (registers the test-only plugins)
 from symrl import rundir
 from symrl.analysis import curves, expand_run_dirs, plot, table
 from symrl.cli import main

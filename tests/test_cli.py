@@ -2,7 +2,7 @@
 
 import pytest
 
-from tests import fake_plugins  # noqa: F401  (registers the test-only plugins)
+import fake_plugins  # noqa: F401  (registers the test-only plugins)
 from symrl.cli import build_parser, main
 
 ORDERS = {"Fxy": 4, "R5": 5, "FxyR4": 8, "FxyR6": 12, "FxR3": 6, "Fx": 2, "R3": 3, "D6": 12,

@@ -5,7 +5,7 @@ import textwrap
 
 import pytest
 
-from tests import fake_plugins  # noqa: F401  (registers the test-only plugins)
+import fake_plugins  # noqa: F401  (registers the test-only plugins)
 from symrl import rundir
 from symrl.errors import DataError
 from symrl.runner import Runner

@@ -4,7 +4,7 @@ import textwrap
 
 import pytest
 
-from tests import fake_plugins  # noqa: F401  (registers the test-only plugins)
+import fake_plugins  # noqa: F401  (registers the test-only plugins)
 from symrl.errors import SpecError
 from symrl.spec import load_spec
 
