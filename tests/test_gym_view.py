@@ -1,5 +1,8 @@
 """`GymView`: gymnasium's own checker passes, and dm_env's discount maps to terminated/truncated."""
 
+import runpy
+from pathlib import Path
+
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
@@ -41,3 +44,9 @@ def test_cartpole_view_is_seeded_and_truncates_at_the_limit():
     assert np.array_equal(np.array(first), np.array(again))
     *_, terminated, truncated, _ = view.step(np.array([0.3], np.float32))
     assert (terminated, truncated) == (False, True)
+
+
+def test_the_gymnasium_example_runs():
+    example = runpy.run_path(str(Path(__file__).parents[1] / "examples" / "gym_view_cartpole.py"))
+    returns = example["main"](["--episodes", "1"])
+    assert len(returns) == 1 and 0.0 < returns[0] <= 250.0   # reward ≤ 1 per step, 250 steps
