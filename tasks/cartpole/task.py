@@ -103,10 +103,10 @@ class CartpoleTask:
     @staticmethod
     def transform_physics_state(physics: cartpole.Physics, g: np.ndarray) -> None:
         """Mirror the full state in place: both joints (slider, hinge) are odd under x → −x."""
-        sign = float(np.asarray(g).reshape(-1)[0]) if np.size(g) == 1 else None
-        if sign not in (1.0, -1.0):
-            raise ValueError(f"cartpole: expected a 1×1 matrix [±1], got {np.asarray(g).tolist()}")
-        data = physics.data
+        g = np.asarray(g, dtype=np.float64)
+        if g.shape != (1, 1) or abs(g[0, 0]) != 1.0:
+            raise ValueError(f"cartpole: expected a 1×1 matrix [±1], got {g.tolist()}")
+        sign, data = g[0, 0], physics.data
         for array in (data.qpos, data.qvel, data.qacc_warmstart, data.ctrl):
             array[:] = sign * array
         physics.forward()
