@@ -48,8 +48,8 @@ def random_batch(spaces: Spaces, batch: int, steps: int, seed: int = 0) -> Batch
                  np.ones((batch, steps), np.float32))
 
 
-def time_agent(name: str, profile: str, repeats: int) -> tuple[float, float]:
-    """(compile seconds, median seconds per update)."""
+def time_agent(name: str, profile: str, repeats: int) -> tuple[float, float, float]:
+    """(compile seconds, median seconds per update, GFLOP per update from XLA's cost model)."""
     config_cls, factory = AGENTS[name]
     fields = {f.name for f in dataclasses.fields(config_cls)}
     params = {k: v for k, v in PROFILES[profile].items() if k in fields}
@@ -63,6 +63,9 @@ def time_agent(name: str, profile: str, repeats: int) -> tuple[float, float]:
     t0 = time.perf_counter()
     compiled = agent.update.lower(state, batch).compile()
     compile_s = time.perf_counter() - t0
+    cost = compiled.cost_analysis()
+    cost = cost[0] if isinstance(cost, (list, tuple)) else cost
+    gflop = float(cost.get("flops", float("nan"))) / 1e9
     state, metrics = compiled(state, batch)
     jax.block_until_ready(metrics)
     times = []
@@ -71,7 +74,7 @@ def time_agent(name: str, profile: str, repeats: int) -> tuple[float, float]:
         state, metrics = compiled(state, batch)
         jax.block_until_ready(metrics)
         times.append(time.perf_counter() - t0)
-    return compile_s, float(np.median(times))
+    return compile_s, float(np.median(times)), gflop
 
 
 def main() -> None:
@@ -82,14 +85,15 @@ def main() -> None:
     args = parser.parse_args()
     profiles = list(PROFILES) if args.profile == "all" else [args.profile]
     print(f"jax {jax.__version__}, devices {jax.devices()}")
-    print("| profile | agent | compile s | ms / update | reference ms |")
-    print("|---|---|---|---|---|")
+    print("| profile | agent | compile s | ms / update | GFLOP / update | GFLOP/s | reference ms |")
+    print("|---|---|---|---|---|---|---|")
     for profile in profiles:
         for name in args.agents.split(","):
-            compile_s, step_s = time_agent(name, profile, args.repeats)
+            compile_s, step_s, gflop = time_agent(name, profile, args.repeats)
             ref = REFERENCE_S.get(name) if profile == "paper" else None
             ref_txt = f"{ref * 1e3:.0f}" if ref else "–"
-            print(f"| {profile} | {name} | {compile_s:.1f} | {step_s * 1e3:.1f} | {ref_txt} |",
+            print(f"| {profile} | {name} | {compile_s:.1f} | {step_s * 1e3:.1f} | {gflop:.1f} | "
+                  f"{gflop / step_s:.0f} | {ref_txt} |",
                   flush=True)
 
 
