@@ -29,3 +29,13 @@ def test_configs_reject_bad_values():
         SACConfig(hidden=())
     with pytest.raises(SpecError, match="params.group_samples"):
         RSACAugConfig(group_samples=1)
+
+
+def test_every_agent_name_is_registered_with_paper_defaults():
+    from symrl.registry import agents
+    table = agents()
+    for name in ("sac_state", "sac_obs", "rsac", "rsac_aug", "rsac_aux", "rsac_aug_aux", "rsac_equi"):
+        assert name in table, name
+    aug_aux = table["rsac_aug_aux"].config()
+    assert (aug_aux.augment, aug_aux.critic_aux_weight, aug_aux.actor_aux_weight) == (True, 1.0, 1.0)
+    assert table["rsac"].config().gamma == 0.9 and table["rsac"].config().rnn_hidden == 128
