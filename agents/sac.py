@@ -44,5 +44,6 @@ def make_sac(config: SACConfig, spaces: Spaces) -> SoftActorCritic:
 
 
 register_agent("sac_state", SACConfig, make_sac,
-               "SAC with MLPs on the privileged state (the runner passes the state spaces)")
+               "SAC with MLPs on the privileged state (the runner passes the state spaces)",
+               observation="state")
 register_agent("sac_obs", SACConfig, make_sac, "SAC with MLPs on the current POMDP observation")

@@ -10,7 +10,7 @@ from symrl.agents.squash import sample_and_log_prob
 from symrl.api import Batch, Spaces
 from symrl.groups import load_group
 from symrl.reps import Layout
-from tests.fake_envs import CueMemory, episodes_to_batch, run_episode, scalar_spaces
+from fake_envs import CueMemory, episodes_to_batch, run_episode, scalar_spaces
 
 SMALL = dict(obs_embed=8, action_embed=8, rnn_hidden=16, hidden=(32, 32))
 

@@ -7,7 +7,7 @@ import pytest
 from symrl.agents.sac import SACConfig, make_sac
 from symrl.agents.rsac import RSACAugConfig
 from symrl.errors import SpecError
-from tests.fake_envs import Bandit, episodes_to_batch, run_episode, scalar_spaces
+from fake_envs import Bandit, episodes_to_batch, run_episode, scalar_spaces
 
 
 def test_sac_learns_a_bandit():
