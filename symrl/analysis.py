@@ -14,6 +14,8 @@ from symrl.errors import DataError
 
 DEMO_STATS_FILE = "demos.json"
 CONVERGED_EVALS = 3
+METRICS = {"success_rate": "evaluation success rate", "mean_return": "evaluation return",
+           "mean_length": "evaluation episode length"}
 
 
 def expand_run_dirs(paths: Sequence[str]) -> list[Path]:
@@ -34,13 +36,14 @@ def _label(run: Path) -> tuple[str, str]:
     return Path(rundir.read_spec(run).get("source", "run")).stem, spec["agent"]["name"]
 
 
-def curves(runs: Sequence[Path]) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray, int]]:
-    """(spec, agent) → (env steps, mean success, std success, number of seeds)."""
+def curves(runs: Sequence[Path], metric: str = "success_rate"
+           ) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray, int]]:
+    """(spec, agent) → (env steps, mean, std over seeds of `metric`, number of seeds)."""
     grouped = defaultdict(list)
     for run in runs:
         rows = rundir.read_metrics(run)
         grouped[_label(run)].append((np.array([r["env_steps"] for r in rows]),
-                                     np.array([r["success_rate"] for r in rows])))
+                                     np.array([r[metric] for r in rows])))
     out = {}
     for key, series in grouped.items():
         grid = np.unique(np.concatenate([s for s, _ in series]))
@@ -49,11 +52,16 @@ def curves(runs: Sequence[Path]) -> dict[tuple[str, str], tuple[np.ndarray, np.n
     return out
 
 
-def plot(runs: Sequence[Path], out: Path, title: str | None = None) -> Path:
+def plot(runs: Sequence[Path], out: Path, title: str | None = None,
+         metric: str = "success_rate") -> Path:
+    """One panel per spec, one line per agent (mean ± std over seeds), as the paper's Fig. 5."""
+    if metric not in METRICS:
+        raise DataError(f"--metric {metric}: expected one of {', '.join(METRICS)}")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    data = curves(runs)
+    data = curves(runs, metric)
+    bounded = metric == "success_rate"
     specs = sorted({spec for spec, _ in data})
     fig, axes = plt.subplots(1, len(specs), figsize=(5 * len(specs), 3.6), squeeze=False)
     for ax, spec in zip(axes[0], specs):
@@ -61,9 +69,12 @@ def plot(runs: Sequence[Path], out: Path, title: str | None = None) -> Path:
             if s != spec:
                 continue
             ax.plot(x, mean, label=f"{agent} ({n} seed{'s' if n > 1 else ''})")
-            ax.fill_between(x, np.clip(mean - std, 0, 1), np.clip(mean + std, 0, 1), alpha=0.2)
-        ax.set(title=title or spec, xlabel="environment steps (phase 2)",
-               ylabel="evaluation success rate", ylim=(-0.02, 1.02))
+            low, high = (np.clip(mean - std, 0, 1), np.clip(mean + std, 0, 1)) if bounded \
+                else (mean - std, mean + std)
+            ax.fill_between(x, low, high, alpha=0.2)
+        ax.set(title=title or spec, xlabel="environment steps (phase 2)", ylabel=METRICS[metric])
+        if bounded:
+            ax.set_ylim(-0.02, 1.02)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     fig.tight_layout()

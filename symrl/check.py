@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from symrl import registry
 from symrl.api import Spaces
-from symrl.errors import SymmetryError
+from symrl.errors import SymmetryError, SymrlError
 from symrl.reps import is_homomorphism
 from symrl.spec import Spec
 
@@ -13,15 +13,15 @@ def check_spec(spec: Spec) -> list[str]:
     """Raise a SymrlError on the first problem; return the report lines otherwise."""
     task = registry.get_task(spec.task.name).factory(spec.task.params)
     group = spec.group
-    spaces = Spaces.build(task.obs_layout, task.action_layout, group)
+    try:  # the task's own proof first: its message names the offending element
+        task.check_symmetry(group)
+        spaces = Spaces.build(task.obs_layout, task.action_layout, group)
+    except SymrlError as exc:
+        raise SymmetryError(f"{spec.source}: {exc}") from None
     for what, rho in (("observation", spaces.rho_obs), ("action", spaces.rho_act)):
         if not is_homomorphism(rho, group):
             raise SymmetryError(f"{spec.source}: the {what} representation of {group.name} is not "
                                 "a homomorphism")
-    try:
-        task.check_symmetry(group)
-    except SymmetryError as exc:
-        raise SymmetryError(f"{spec.source}: {exc}") from None
     return [f"{spec.source}: ok",
             f"task {spec.task.name}: observation {spaces.obs_dim}-D "
             f"({', '.join(f'{f.name}:{f.kind}' for f in task.obs_layout.fields)}), "

@@ -110,7 +110,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
 
 def cmd_plot(args: argparse.Namespace) -> int:
     from symrl.analysis import expand_run_dirs, plot
-    print(plot(expand_run_dirs(args.runs), Path(args.out), title=args.title))
+    print(plot(expand_run_dirs(args.runs), Path(args.out), title=args.title, metric=args.metric))
     return 0
 
 
@@ -199,6 +199,8 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("runs", nargs="+", help="run directories or folders containing them")
     pl.add_argument("-o", "--out", required=True, help="output PNG")
     pl.add_argument("--title")
+    pl.add_argument("--metric", default="success_rate",
+                    help="success_rate (default), mean_return or mean_length")
     tb = sub.add_parser("table", help="converged episode length vs demos (the paper's Table II)",
                         description="Mean episode length over the last evaluations, beside the demos'.")
     tb.add_argument("runs", nargs="+", help="run directories or folders containing them")

@@ -8,7 +8,17 @@ docs/profiles.md and benchmarks/results/.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
+
+
+@dataclass(frozen=True)
+class Cap:
+    """Lower a value to at most `limit`, keep a smaller one (quick never adds demos to a task
+    that has none, or more warm-up than the spec asks for)."""
+
+    limit: int
+
 
 PROFILES: dict[str, dict[str, Any]] = {
     # The paper: 100k env steps, batch 32 whole episodes, all |G| copies, eval every 1000 steps.
@@ -25,7 +35,8 @@ PROFILES: dict[str, dict[str, Any]] = {
     # A first look and the tests: minutes.
     "quick": {
         "train.env_steps": 400,
-        "train.demos": 4,
+        "train.demos": Cap(4),
+        "train.warmup_steps": Cap(200),
         "train.eval_every": 200,
         "eval.episodes": 2,
         "agent.params.batch_size": 4,

@@ -21,7 +21,7 @@ from symrl.config import build, to_plain
 from symrl.errors import GroupError, SpecError
 from symrl.groups import FiniteGroup, group_from_mapping, load_group
 from symrl.naming import closest
-from symrl.profiles import PROFILES
+from symrl.profiles import PROFILES, Cap
 
 SECTIONS = ("task", "group", "agent", "train", "eval", "profile", "description")
 
@@ -137,6 +137,8 @@ def spec_from_data(data: Any, source: str, overrides: Sequence[str] = (),
     for dotted, value in PROFILES[profile_name].items():
         if dotted.startswith("agent.params.") and not _has_field(agent_plugin.config, dotted[13:]):
             continue
+        if isinstance(value, Cap):
+            value = min(value.limit, _current(data, dotted, agent_plugin))
         _set(data, dotted, value, source)
     for dotted, value in parsed:
         _set(data, dotted, value, source)
@@ -194,6 +196,21 @@ def _parse_override(item: str) -> tuple[str, Any]:
         return dotted, yaml.safe_load(text)
     except yaml.YAMLError:
         raise SpecError(f"--set {item}: the value is not valid YAML") from None
+
+
+def _current(data: dict, dotted: str, agent_plugin: registry.Plugin) -> Any:
+    """The value a dotted key has now: from the spec data, else the dataclass default."""
+    node: Any = data
+    for part in dotted.split("."):
+        if not isinstance(node, dict) or part not in node:
+            break
+        node = node[part]
+    else:
+        return node
+    section, *rest = dotted.split(".")
+    cls = {"train": TrainConfig, "eval": EvalConfig, "agent": agent_plugin.config}[section]
+    name = rest[-1]
+    return next(f.default for f in dataclasses.fields(cls) if f.name == name)
 
 
 def _has_field(cls: type, dotted: str) -> bool:

@@ -55,6 +55,9 @@ def test_local_sweep_then_plot_table_and_eval(tmp_path, plugin_env, capsys):
     assert all(n == 2 for *_, n in data.values())        # two seeds each
     png = plot(runs, tmp_path / "fig.png")
     assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
+    assert plot(runs, tmp_path / "return.png", metric="mean_return").exists()
+    returns = curves(runs, "mean_return")[("point", "rsac")][1]
+    assert (returns >= 0).all() and (returns <= 1).all()
     lines = table(runs)
     assert len(lines) == 3 and "rsac" in lines[1] + lines[2]
     assert main(["eval", str(runs[0]), "--spec", spec_file(tmp_path), "-n", "3"]) == 0
