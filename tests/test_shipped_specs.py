@@ -28,18 +28,24 @@ def test_paper_specs_use_the_papers_demos_and_best_groups():
         assert (spec.group.name, spec.train.demos, spec.agent.name) == (group, demos, "rsac_aug_aux")
 
 
+@pytest.fixture(scope="module")
+def runs_root(tmp_path_factory):
+    return tmp_path_factory.mktemp("runs")
+
+
 @pytest.mark.parametrize("name", PEG_SPECS)
-def test_shipped_peg_spec_runs_end_to_end(name, tmp_path, capsys):
-    assert main(["run", name, *TINY, "--runs-root", str(tmp_path)]) == 0
-    run = tmp_path / name / "rsac_aug_aux" / "seed0"
+def test_shipped_peg_spec_runs_end_to_end(name, runs_root, capsys):
+    assert main(["run", name, *TINY, "--runs-root", str(runs_root)]) == 0
+    run = runs_root / name / "rsac_aug_aux" / "seed0"
     assert (run / "metrics.csv").exists() and (run / "learning_curve.png").exists()
     assert "learning curve" in capsys.readouterr().out
 
 
-def test_generalisation_and_replay(tmp_path, capsys):
-    """A triangle policy evaluated on the pentagon (the paper's study), and its video."""
-    assert main(["run", "triangle_R3", *TINY, "--agent", "rsac", "--runs-root", str(tmp_path)]) == 0
-    run = tmp_path / "triangle_R3" / "rsac" / "seed0"
+def test_generalisation_and_replay(runs_root, tmp_path, capsys):
+    """The triangle policy evaluated on the pentagon (the paper's study), and its video."""
+    run = runs_root / "triangle_R3" / "rsac_aug_aux" / "seed0"
+    if not (run / "policy.pkl").exists():  # when run on its own
+        assert main(["run", "triangle_R3", *TINY, "--runs-root", str(runs_root)]) == 0
     result = TrainedPolicy(run).evaluate(load_spec("pentagon_R5"), episodes=2)
     assert result["episodes"] == 2 and 0.0 <= result["success_rate"] <= 1.0
     assert main(["eval", str(run), "--spec", "pentagon_R5", "-n", "1"]) == 0
