@@ -1,8 +1,8 @@
 """Every network family trains through the runner on the peg.
 
 rsac_aug_aux runs on every shipped spec (tests/test_shipped_specs.py); rsac, rsac_aug and
-rsac_aux are the same learner and networks with other flags (tests/test_agent_rsac.py trains
-them on fake environments), so the peg runs here cover what differs: the state observation
+rsac_aux are the same learner and networks with other flags (their losses, augmentation and
+training on fake environments are in tests/test_agent_*.py), so the peg runs here cover what differs: the state observation
 (sac_state), the MLP networks (sac_obs) and the equivariant networks (rsac_equi).
 """
 
