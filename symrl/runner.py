@@ -21,6 +21,7 @@ from typing import Any, Callable
 
 import dm_env
 import jax
+from dm_control.rl.control import PhysicsError
 import numpy as np
 
 from symrl import checkpoint, registry, rundir
@@ -107,9 +108,7 @@ def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], 
         try:
             ts = env.step(action)
             next_obs = flat_obs(ts.observation)
-        except Exception as exc:  # dm_control raises PhysicsError; other tasks their own
-            if "Physics" not in type(exc).__name__:
-                raise
+        except PhysicsError:
             diverged = True
             break
         if getattr(env, "diverged", False) or not np.all(np.isfinite(next_obs)):
