@@ -139,10 +139,14 @@ def _parse_entry(value: Any, where: str) -> sp.Expr:
     return expr
 
 
-def _is_zero(expr: sp.Expr) -> bool:
-    """Exact zero test: minimal polynomial for algebraic numbers (fast), simplify otherwise."""
+def is_zero(expr: sp.Expr) -> bool:
+    """Exact zero test: a numeric reject, then the minimal polynomial for algebraic numbers
+    (fast and exact), `simplify` only for the others."""
+    expr = sp.expand(expr)
     if expr == 0:
         return True
+    if abs(complex(expr.evalf(40))) > 1e-20:
+        return False
     try:
         return sp.minimal_polynomial(expr, _X) == _X
     except (sp.polys.polyerrors.NotAlgebraic, NotImplementedError):
@@ -150,7 +154,7 @@ def _is_zero(expr: sp.Expr) -> bool:
 
 
 def _exactly_equal(a: sp.Matrix, b: sp.Matrix) -> bool:
-    return all(_is_zero(x) for x in (a - b))
+    return all(is_zero(x) for x in (a - b))
 
 
 def _key(m: np.ndarray) -> bytes:
@@ -159,7 +163,7 @@ def _key(m: np.ndarray) -> bytes:
 
 def _check_generator(g: sp.ImmutableMatrix, where: str) -> None:
     n = g.shape[0]
-    if _is_zero(g.det()):
+    if is_zero(g.det()):
         raise GroupError(f"{where}: singular matrix {g.tolist()}")
     if not _exactly_equal(g.T * g, sp.eye(n)):
         raise GroupError(f"{where}: not orthogonal (gᵀg ≠ I) {g.tolist()}")

@@ -17,9 +17,9 @@ import numpy as np
 import sympy as sp
 
 from symrl.errors import SpecError
+from symrl.groups import is_zero
 
 ExactPoint = tuple[sp.Expr, sp.Expr]
-_X = sp.Symbol("x")
 _FLOAT_MATCH_TOL = 1e-9      # candidate matching before the exact test
 PLATE_MAX_WEDGE_DEG = 30.0   # outer plate boundary: one point on the circle at least every 30°
 
@@ -145,19 +145,6 @@ def offset(outline: Outline, clearance: float) -> Outline:
     result = Outline(tuple(out))
     validate(result, "params.clearance_m")
     return result
-
-
-def is_zero(expr: sp.Expr) -> bool:
-    """Exact zero test for the algebraic numbers met here (expand, then minimal polynomial)."""
-    expr = sp.expand(expr)
-    if expr == 0:
-        return True
-    if abs(complex(expr.evalf(40))) > 1e-20:
-        return False
-    try:
-        return sp.minimal_polynomial(expr, _X) == _X
-    except (sp.polys.polyerrors.NotAlgebraic, NotImplementedError):
-        return sp.simplify(expr) == 0
 
 
 def symmetry_violation(outline: Outline, g: sp.Matrix) -> ExactPoint | None:
