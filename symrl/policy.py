@@ -8,7 +8,7 @@ import numpy as np
 
 from symrl import checkpoint, rundir
 from symrl.errors import DataError
-from symrl.runner import build, flat_obs, make_actor, observation_kind, rollout
+from symrl.runner import build, make_actor, observation_kind, rollout
 from symrl.spec import Spec, spec_from_data
 
 
@@ -61,14 +61,8 @@ class TrainedPolicy:
             raise DataError(f"task {self.spec.task.name!r} has no MuJoCo physics to render")
         act, reset = self.actor()
         frames = []
-        ts = env.reset()
-        reset()
-        prev = None
-        while not ts.last():
-            frames.append(physics.render(height=height, width=width, camera_id=0))
-            prev = act(flat_obs(ts.observation), prev)
-            ts = env.step(prev)
-        frames.append(physics.render(height=height, width=width, camera_id=0))
+        rollout(env, act, reset,
+                observe=lambda e: frames.append(physics.render(height=height, width=width, camera_id=0)))
         out.parent.mkdir(parents=True, exist_ok=True)
         try:
             imageio.mimsave(out, frames, fps=10)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
@@ -22,9 +21,7 @@ class RunLogger:
         self.bar = tqdm(total=spec.train.env_steps, initial=min(env_steps, spec.train.env_steps),
                         desc=f"{spec.name}/{spec.agent.name}", unit="step", disable=quiet,
                         dynamic_ncols=True)
-        self.env_steps = env_steps
         self.success = float("nan")
-        self.started = time.perf_counter()
 
     def __enter__(self) -> "RunLogger":
         return self

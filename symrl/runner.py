@@ -95,12 +95,14 @@ class Rollout:
 
 
 def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], np.ndarray],
-            reset: Callable[[], None] = lambda: None) -> Rollout:
+            reset: Callable[[], None] = lambda: None,
+            observe: Callable[[dm_env.Environment], None] = lambda env: None) -> Rollout:
     """One episode.  A diverging simulation (PhysicsError, a non-finite observation, or the env's
     own `diverged` flag) ends the episode and drops the broken step: it is reported, never raised,
-    and never stored as a terminal transition."""
+    and never stored as a terminal transition.  `observe(env)` sees every state (e.g. to render)."""
     ts = env.reset()
     reset()
+    observe(env)
     obs, actions, rewards, discounts = [flat_obs(ts.observation)], [], [], []
     diverged = False
     while not ts.last():
@@ -114,6 +116,7 @@ def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], 
         if getattr(env, "diverged", False) or not np.all(np.isfinite(next_obs)):
             diverged = True  # tasks that catch their own instability say so with env.diverged
             break
+        observe(env)
         obs.append(next_obs)
         actions.append(action)
         rewards.append(float(ts.reward or 0.0))
