@@ -40,6 +40,7 @@ class LearnerSettings:
     tau: float
     init_alpha: float
     squash: str
+    bc_weight: float = 0.0             # actor pulled towards demonstrated actions (0: the paper)
     augment: bool = False              # TD and actor losses over all K copies
     copies: int = 1                    # K histories per sampled history (1 = no symmetry)
     critic_aux_weight: float = 0.0
@@ -124,6 +125,8 @@ class SoftActorCritic:
             pq1, pq2 = nets.critic_q(frozen(critic), frozen(zc[:, :-1]), obs[:, :-1],
                                      pi_action[:, :-1])
             pi = L.actor_loss(pq1, pq2, log_prob[:, :-1], alpha, loss_mask)
+            bc = L.behaviour_cloning_loss(mode(mean[:, :-1], self.bijector), batch.actions,
+                                          loss_mask, batch.expert) if s.bc_weight > 0 else jnp.zeros(())
             if s.copies > 1:
                 by_copy = lambda x: x.reshape((s.copies, n_batch) + x.shape[1:])
                 orig_mask = by_copy(batch.mask)[0]
@@ -131,9 +134,10 @@ class SoftActorCritic:
                 a_aux = L.actor_equivariance_loss(by_copy(mean[:, :-1]), rho_act, orig_mask)
             else:
                 c_aux = a_aux = jnp.zeros(())
-            total = td + s.critic_aux_weight * c_aux + pi + s.actor_aux_weight * a_aux
+            total = (td + s.critic_aux_weight * c_aux + pi + s.actor_aux_weight * a_aux
+                     + s.bc_weight * bc)
             metrics = dict(critic_loss=td, actor_loss=pi, critic_aux_loss=c_aux,
-                           actor_aux_loss=a_aux, q_mean=L.masked_mean(q1, loss_mask),
+                           actor_aux_loss=a_aux, bc_loss=bc, q_mean=L.masked_mean(q1, loss_mask),
                            entropy=-L.masked_mean(log_prob[:, :-1], loss_mask))
             return total, (metrics, log_prob[:, :-1])
 

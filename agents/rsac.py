@@ -32,6 +32,8 @@ class RSACConfig:
     rnn_hidden: int = field(default=128, metadata={"min": 1})
     hidden: tuple[int, ...] = (128, 128)
     squash: Literal["tanh", "radial"] = "radial"
+    # Not in the paper: a behaviour-cloning pull towards the demonstrations (see docs/profiles.md)
+    bc_weight: float = field(default=0.0, metadata={"min": 0.0})
     augment: bool = False
     group_samples: int = field(default=0, metadata={"min": 0})
     critic_aux_weight: float = field(default=0.0, metadata={"min": 0.0})

@@ -26,6 +26,8 @@ class SACConfig:
     init_alpha: float = field(default=0.1, metadata={"gt": 0.0})
     hidden: tuple[int, ...] = (128, 128)
     squash: Literal["tanh", "radial"] = "radial"
+    # Not in the paper: a behaviour-cloning pull towards the demonstrations (see docs/profiles.md)
+    bc_weight: float = field(default=0.0, metadata={"min": 0.0})
 
     def __post_init__(self) -> None:
         if not self.hidden or min(self.hidden) < 1:
@@ -35,7 +37,7 @@ class SACConfig:
 def settings_of(config) -> dict:
     """The learner numbers every SAC-family config shares."""
     return dict(lr=config.lr, alpha_lr=config.alpha_lr, gamma=config.gamma, tau=config.tau,
-                init_alpha=config.init_alpha, squash=config.squash)
+                init_alpha=config.init_alpha, squash=config.squash, bc_weight=config.bc_weight)
 
 
 def make_sac(config: SACConfig, spaces: Spaces) -> SoftActorCritic:

@@ -35,6 +35,13 @@ def actor_loss(q1: jax.Array, q2: jax.Array, log_prob: jax.Array, alpha: jax.Arr
     return masked_mean(alpha * log_prob - jnp.minimum(q1, q2), mask)
 
 
+def behaviour_cloning_loss(action: jax.Array, demo_action: jax.Array, mask: jax.Array,
+                           expert: jax.Array) -> jax.Array:
+    """mean ‖π(h) − a‖² over the demonstration steps: the deterministic action against the
+    demonstrator's (expert (N,) flags whole windows)."""
+    return masked_mean(jnp.sum((action - demo_action) ** 2, axis=-1), mask * expert[:, None])
+
+
 def alpha_loss(log_alpha: jax.Array, log_prob: jax.Array, target_entropy: float,
                mask: jax.Array) -> jax.Array:
     """−α·(mean log π + H̄): raises α while the entropy is below the target H̄."""
@@ -60,9 +67,10 @@ def augment(batch: Batch, rho_obs: jax.Array, rho_act: jax.Array) -> Batch:
     k = rho_obs.shape[0]
     obs = jnp.einsum("kij,btj->kbti", rho_obs, batch.obs)
     act = jnp.einsum("kij,btj->kbti", rho_act, batch.actions)
-    tile = lambda x: jnp.broadcast_to(x, (k,) + x.shape).reshape((-1,) + x.shape[1:])
+    tile = lambda x: None if x is None else jnp.broadcast_to(x, (k,) + x.shape).reshape(
+        (-1,) + x.shape[1:])
     return Batch(obs.reshape((-1,) + obs.shape[2:]), act.reshape((-1,) + act.shape[2:]),
-                 tile(batch.rewards), tile(batch.discounts), tile(batch.mask))
+                 tile(batch.rewards), tile(batch.discounts), tile(batch.mask), tile(batch.expert))
 
 
 def critic_invariance_loss(q1: jax.Array, q2: jax.Array, mask: jax.Array) -> jax.Array:

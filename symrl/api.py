@@ -87,6 +87,8 @@ class Batch(NamedTuple):
     rewards:   (B, T)              r_t for the step a_t
     discounts: (B, T)              0 where the step terminated the episode, 1 otherwise
     mask:      (B, T)              1 for real steps, 0 for padding
+    expert:    (B,)                1 for a demonstration's window, 0 for the agent's own
+               (None where the source does not say, e.g. synthetic test batches)
     """
 
     obs: Any
@@ -94,6 +96,7 @@ class Batch(NamedTuple):
     rewards: Any
     discounts: Any
     mask: Any
+    expert: Any = None
 
 
 class Agent(Protocol):

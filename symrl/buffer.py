@@ -1,9 +1,11 @@
 """Episode replay buffer: whole episodes stored contiguously, sampled as fixed-length windows.
 
-Windows start uniformly at random inside a uniformly chosen episode and are zero-padded (mask 0)
-past its end.  A window that starts mid-episode begins the recurrent state from zero: with
-`seq_len` ≥ the episode length (the paper: 200) every window is a whole episode, as in the paper;
-shorter windows are the `cpu` profile's approximation.
+An episode no longer than `seq_len` is always sampled whole, from its first step, as in the paper
+(`seq_len` 200).  A longer one gives a window [s, s + T) cut to the episode, with s uniform in
+[-(T - 1), L - 1]: every step is then equally likely to be trained on.  (Starting windows only
+inside [0, L - T] would show the last step, the one with a sparse task's reward, in one window
+start of L - T + 1.)  A cut window is zero-padded (mask 0) at its end, and one that starts
+mid-episode begins the recurrent state from zero: the `cpu` profile's approximation.
 """
 
 from __future__ import annotations
@@ -68,19 +70,22 @@ class EpisodeBuffer:
     def sample(self, rng: np.random.Generator, batch_size: int, seq_len: int) -> Batch:
         """B windows of `seq_len` steps: obs (B, T+1, d_o), actions (B, T, d_a), ... mask (B, T)."""
         episodes = rng.integers(0, len(self), size=batch_size)
-        lengths = self.lengths[episodes]
-        starts = (rng.random(batch_size) * np.maximum(lengths - seq_len + 1, 1)).astype(np.int64)
+        lengths = self.lengths[episodes].astype(np.int64)
+        cut = lengths > seq_len
+        offsets = (rng.random(batch_size) * (lengths + seq_len - 1)).astype(np.int64) - (seq_len - 1)
+        starts = np.where(cut, np.maximum(offsets, 0), 0)
+        ends = np.where(cut, np.minimum(offsets + seq_len, lengths), lengths)   # exclusive
         t = starts[:, None] + np.arange(seq_len + 1)[None, :]      # observation indices
-        obs_valid = t <= lengths[:, None]                          # an episode has L+1 obs
+        obs_valid = t <= ends[:, None]                             # a window of n steps has n+1 obs
         t = np.minimum(t, self.max_len)
         rows = episodes[:, None]
         step_t = np.minimum(t[:, :-1], self.max_len - 1)
-        mask = (t[:, :-1] < lengths[:, None]).astype(np.float32)
+        mask = (t[:, :-1] < ends[:, None]).astype(np.float32)
         return Batch(obs=self.obs[rows, t] * obs_valid[..., None],
                      actions=self.actions[rows, step_t] * mask[..., None],
                      rewards=self.rewards[rows, step_t] * mask,
                      discounts=self.discounts[rows, step_t] * mask,
-                     mask=mask)
+                     mask=mask, expert=self.expert[episodes].astype(np.float32))
 
     def state_dict(self) -> dict[str, Any]:
         keys = ("obs", "actions", "rewards", "discounts", "lengths", "expert")

@@ -91,3 +91,20 @@ def test_augment_equals_field_by_field_transform_with_pseudovector():
     # a reflection y → −y: torque (τx, τy, τz) → (−τx, τy, −τz)
     flip = next(i for i, g in enumerate(group.matrices) if np.allclose(g, np.diag([1, -1])))
     np.testing.assert_allclose(aug.obs[flip * 2, 0, 6:9], batch.obs[0, 0, 6:9] * [-1, 1, -1])
+
+
+def test_behaviour_cloning_counts_demonstration_steps_only():
+    action = np.zeros((2, 3, 3))
+    demo = np.ones((2, 3, 3))
+    mask = np.array([[1, 1, 0], [1, 1, 1]], float)
+    np.testing.assert_allclose(L.behaviour_cloning_loss(action, demo, mask, np.array([1.0, 0.0])), 3.0)
+    assert float(L.behaviour_cloning_loss(action, demo, mask, np.zeros(2))) == 0.0
+
+
+def test_augment_keeps_each_window_expert_flag():
+    spaces = Spaces.build(Layout.of([("tip", "vector", 2)]), Layout.of([("delta", "vector", 2)]),
+                          load_group("R4"))
+    batch = Batch(np.zeros((2, 4, 2)), np.zeros((2, 3, 2)), np.zeros((2, 3)), np.ones((2, 3)),
+                  np.ones((2, 3)), np.array([1.0, 0.0]))
+    aug = L.augment(batch, jnp.asarray(spaces.rho_obs), jnp.asarray(spaces.rho_act))
+    np.testing.assert_array_equal(aug.expert, [1, 0] * 4)

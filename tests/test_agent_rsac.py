@@ -76,3 +76,24 @@ def test_rsac_learns_to_remember_a_cue():
     returns = [run_episode(env, agent, state, jax.random.PRNGKey(i), True)["rewards"].sum()
                for i in range(20)]
     assert np.mean(returns) > 0.8, returns
+
+
+def test_behaviour_cloning_pulls_the_actor_to_demonstrated_actions_only():
+    spaces, batch = _peg_spaces(), _peg_like_batch()
+    batch = batch._replace(actions=0.5 * batch.actions)          # inside the action set
+    demo = batch._replace(expert=np.ones(6, np.float32))
+    own = batch._replace(expert=np.zeros(6, np.float32))
+    plain, cloning = (make_rsac(RSACConfig(**SMALL, lr=3e-3, bc_weight=w), spaces)
+                      for w in (0.0, 10.0))
+    state = plain.init(jax.random.PRNGKey(0))
+    # on the agent's own data the term is exactly absent ...
+    a, _ = plain.update(state, own)
+    b, _ = cloning.update(state, own)
+    for x, y in zip(jax.tree_util.tree_leaves(a["actor"]), jax.tree_util.tree_leaves(b["actor"])):
+        np.testing.assert_allclose(x, y, rtol=1e-6, atol=1e-7)
+    # ... on demonstrations it drives the deterministic action to the demonstrated one
+    first = None
+    for _ in range(100):
+        state, metrics = cloning.update(state, demo)
+        first = float(metrics["bc_loss"]) if first is None else first
+    assert float(metrics["bc_loss"]) < first / 3.0, (first, metrics["bc_loss"])

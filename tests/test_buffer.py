@@ -29,14 +29,21 @@ def test_a_window_aligns_observations_actions_and_masks():
     np.testing.assert_array_equal(batch.rewards[0], [0, 0, 0, 0, 1, 0, 0, 0])
 
 
-def test_shorter_windows_start_inside_the_episode():
+def test_shorter_windows_cover_every_step_equally_often():
     buf = EpisodeBuffer(4, 10, 2, 3)
     buf.add(episode(10))
-    batch = buf.sample(np.random.default_rng(1), 64, 4)
+    batch = buf.sample(np.random.default_rng(1), 20_000, 4)
     starts = batch.obs[:, 0, 0]
-    assert set(starts) == set(range(7))                  # every valid start, uniformly
-    np.testing.assert_array_equal(batch.obs[:, :, 0] - starts[:, None], np.tile(np.arange(5), (64, 1)))
-    assert batch.mask.all()
+    assert set(starts) == set(range(10))
+    valid = batch.mask.astype(bool)
+    np.testing.assert_array_equal(valid, np.sort(valid, axis=1)[:, ::-1])   # a prefix of real steps
+    steps = batch.actions[..., 0]
+    np.testing.assert_array_equal(steps[valid], (starts[:, None] + np.arange(4))[valid])
+    np.testing.assert_array_equal(batch.obs[:, 1:, 0][valid], steps[valid] + 1)  # o_{t+1}
+    coverage = np.bincount(steps[valid].astype(int), minlength=10) / len(steps)
+    np.testing.assert_allclose(coverage, 4 / 13, rtol=0.05)   # T / (L + T - 1) for every step
+    last = valid & (steps == 9)
+    np.testing.assert_array_equal(batch.rewards[last], 1.0)    # the reward step is not rare
 
 
 def test_a_full_episode_window_keeps_its_last_observation():
@@ -67,3 +74,11 @@ def test_state_dict_round_trip():
     for x, y in zip(a, b):
         np.testing.assert_array_equal(x, y)
     np.testing.assert_array_equal(other.expert, buf.expert)
+
+
+def test_windows_carry_their_episode_expert_flag():
+    buf = EpisodeBuffer(4, 10, 2, 3)
+    buf.add(episode(5, start=0.0, expert=True))
+    buf.add(episode(5, start=100.0, expert=False))
+    batch = buf.sample(np.random.default_rng(0), 32, 4)
+    np.testing.assert_array_equal(batch.expert, (batch.obs[:, 0, 0] < 100).astype(np.float32))
