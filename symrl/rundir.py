@@ -24,19 +24,26 @@ def run_dir_for(spec: Spec, root: str | Path = "runs") -> Path:
 
 
 def provenance() -> dict[str, Any]:
-    """Package versions and the git revision, so a result can be traced to its code."""
+    """Package versions, the git revision and whether tracked files differ from it, so a result
+    can be traced to its code."""
     versions = {}
     for name in _PACKAGES:
         try:
             versions[name] = importlib.metadata.version(name)
         except importlib.metadata.PackageNotFoundError:
             versions[name] = None
+    return {"versions": versions, "git_revision": _git("rev-parse", "HEAD"),
+            "git_uncommitted": _git("status", "--porcelain", "--untracked-files=no") not in (None, "")}
+
+
+def _git(*args: str) -> str | None:
+    """A git command's output in symrl's own checkout (None outside one)."""
     try:
-        rev = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
-                             cwd=Path(__file__).parent, timeout=5).stdout.strip() or None
+        done = subprocess.run(["git", *args], capture_output=True, text=True,
+                              cwd=Path(__file__).parent, timeout=5)
     except (OSError, subprocess.TimeoutExpired):
-        rev = None
-    return {"versions": versions, "git_revision": rev}
+        return None
+    return done.stdout.strip() if done.returncode == 0 else None
 
 
 def prepare(run_dir: Path, spec: Spec) -> bool:

@@ -53,7 +53,7 @@ def test_a_run_writes_its_directory(tmp_path):
             "train/critic_loss"} <= set(rows[0])
     stored = rundir.read_spec(runner.run_dir)
     assert stored["spec"]["agent"]["params"]["batch_size"] == 16
-    assert stored["versions"]["jax"] and "git_revision" in stored
+    assert stored["versions"]["jax"] and "git_revision" in stored and "git_uncommitted" in stored
 
 
 def test_a_killed_run_resumes_to_the_same_result(tmp_path):
