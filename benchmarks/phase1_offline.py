@@ -2,8 +2,8 @@
 
 Every `--every` updates: the learner's last losses, then `--episodes` deterministic episodes on
 the evaluation environment: success rate, mean length, the peg end's final distance from the
-hole axis and its lowest height (mm).  This is how the `cpu` profile's behaviour-cloning term
-was chosen (docs/profiles.md).
+hole axis and its lowest height (mm).  It measures what the optional behaviour-cloning term
+does to offline phase 1 (docs/profiles.md).
 
     python benchmarks/phase1_offline.py --agent rsac --updates 8704 --every 1000 \
         [--set agent.params.bc_weight=1.0] --out benchmarks/results/phase1_rsac_bc1.jsonl

@@ -31,10 +31,6 @@ PROFILES: dict[str, dict[str, Any]] = {
         "agent.params.batch_size": 8,
         "agent.params.seq_len": 64,
         "agent.params.group_samples": 4,
-        # Not the paper: offline SAC on demos alone drifts to actions the demos never show
-        # (phase 1 leaves the workspace, Q climbs past any return); a pull towards the
-        # demonstrated actions keeps it near them.  docs/profiles.md has the measurements.
-        "agent.params.bc_weight": 1.0,
     },
     # A first look and the tests: minutes.
     "quick": {

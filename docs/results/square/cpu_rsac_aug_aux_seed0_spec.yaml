@@ -33,7 +33,7 @@ spec:
       - 128
       - 128
       squash: radial
-      bc_weight: 1.0
+      bc_weight: 0.0
       augment: true
       group_samples: 4
       critic_aux_weight: 1.0
@@ -66,4 +66,4 @@ versions:
   mujoco: 4.0.1
   sympy: 1.14.0
   numpy: 2.4.6
-git_revision: 5b77939fed743419d77bd159550fbb51cd510310
+git_revision: 512ddf938925df544ef43e31c388ef3c91fbb784
