@@ -12,6 +12,7 @@ Update order and reuse (why it is fast):
     Polyak on the target critic, and the α step from the same log-probs.
 Augmentation stacks the K copies g·h along the batch axis (one einsum), so copies cost batch
 size, not Python loops; the aux losses read the copies' Q values and means from the same passes.
+The optional behaviour-cloning term (`bc_weight`, not in the paper) reads the same actor pass.
 """
 
 from __future__ import annotations
@@ -91,6 +92,9 @@ class SoftActorCritic:
     # ------------------------------------------------------------------ update
     def _update(self, state: dict[str, Any], batch: Batch) -> tuple[dict[str, Any], Mapping]:
         s, nets = self.s, self.nets
+        if s.bc_weight > 0 and batch.expert is None:
+            raise ValueError("bc_weight > 0 needs batches that flag demonstration windows "
+                             "(Batch.expert); this batch has none")
         rng, k_elements, k_policy = jax.random.split(state["rng"], 3)
         n_batch, n_steps = batch.mask.shape
         if s.copies > 1:
