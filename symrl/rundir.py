@@ -24,16 +24,17 @@ def run_dir_for(spec: Spec, root: str | Path = "runs") -> Path:
 
 
 def provenance() -> dict[str, Any]:
-    """Package versions, the git revision and whether tracked files differ from it, so a result
-    can be traced to its code."""
+    """Package versions, the git revision and whether tracked files differ from it (both None
+    outside a git checkout), so a result can be traced to its code."""
     versions = {}
     for name in _PACKAGES:
         try:
             versions[name] = importlib.metadata.version(name)
         except importlib.metadata.PackageNotFoundError:
             versions[name] = None
+    status = _git("status", "--porcelain", "--untracked-files=no")
     return {"versions": versions, "git_revision": _git("rev-parse", "HEAD"),
-            "git_uncommitted": _git("status", "--porcelain", "--untracked-files=no") not in (None, "")}
+            "git_uncommitted": None if status is None else status != ""}
 
 
 def _git(*args: str) -> str | None:
