@@ -15,6 +15,7 @@ from symrl.spec import Spec
 
 SPEC_FILE, METRICS_FILE, CHECKPOINT_FILE, POLICY_FILE = (
     "spec.yaml", "metrics.csv", "checkpoint.pkl", "policy.pkl")
+BUDGET_FIELD = "train.env_steps"
 _PACKAGES = ("symrl", "jax", "jaxlib", "dm-haiku", "optax", "rlax", "distrax", "dm-control",
              "mujoco", "sympy", "numpy")
 
@@ -50,24 +51,38 @@ def _git(*args: str) -> str | None:
 def prepare(run_dir: Path, spec: Spec) -> bool:
     """Create the run dir or accept an existing one made by the same spec; True if it resumes.
 
-    A directory made by a different spec is refused, never overwritten.
+    A directory made by a different spec is refused, never overwritten.  The one change accepted
+    is a larger `train.env_steps`: training only stops later, so a run extended from N to M steps
+    ends where a fresh M-step run would when N is a multiple of `eval_every` (otherwise it keeps
+    its extra evaluation at N).  `budget_history` keeps each old budget and the code revision that extended it.
     """
     spec_path = run_dir / SPEC_FILE
     resolved = spec.resolved()
     if spec_path.exists():
         try:
-            stored = yaml.safe_load(spec_path.read_text())["spec"]
+            record = yaml.safe_load(spec_path.read_text())
+            stored = record["spec"]
         except (yaml.YAMLError, KeyError, TypeError):
             raise DataError(f"{spec_path}: unreadable run spec; refusing to overwrite {run_dir}") from None
-        if stored != resolved:
-            diff = sorted(_diff(stored, resolved))
-            raise DataError(f"{run_dir}: made by a different spec (differs at {', '.join(diff[:3])}); "
+        diff = sorted(_diff(stored, resolved))
+        if diff == [BUDGET_FIELD] and _budget(resolved) > _budget(stored):
+            extension = {"env_steps": _budget(stored), "extended_by": provenance()["git_revision"]}
+            record["budget_history"] = [*record.get("budget_history", []), extension]
+            record["spec"] = resolved
+            spec_path.write_text(yaml.safe_dump(record, sort_keys=False))
+        elif diff:
+            grow = " (a budget may only grow)" if diff == [BUDGET_FIELD] else ""
+            raise DataError(f"{run_dir}: made by a different spec (differs at {', '.join(diff[:3])}){grow}; "
                             "use another --run-dir or remove it")
         return (run_dir / CHECKPOINT_FILE).exists()
     run_dir.mkdir(parents=True, exist_ok=True)
     spec_path.write_text(yaml.safe_dump({"spec": resolved, "source": spec.source,
                                          **provenance()}, sort_keys=False))
     return False
+
+
+def _budget(resolved: dict[str, Any]) -> int:
+    return resolved["train"]["env_steps"]
 
 
 def read_spec(run_dir: Path) -> dict[str, Any]:

@@ -237,6 +237,8 @@ class Runner:
         set_random_state(env_random(self.eval_env), payload["eval_env_random"])
         self.counters = Counters(**payload["counters"])
         self.last_metrics = payload["last_metrics"]
+        if self.counters.history:        # the budget may have grown since (rundir.prepare)
+            self._schedule_next_eval(self.counters.history[-1]["env_steps"])
 
     def save_policy(self) -> None:
         checkpoint.save(self.run_dir / rundir.POLICY_FILE,
@@ -332,10 +334,14 @@ class Runner:
         row["wall_time_s"] = round(c.wall_time_s, 3)
         row.update({f"train/{k}": v for k, v in self.last_metrics.items()})
         c.history.append(row)
-        budget, every = self.spec.train.env_steps, self.spec.train.eval_every
-        c.next_eval = (sys.maxsize if c.env_steps >= budget
-                       else min((c.env_steps // every + 1) * every, budget))
+        self._schedule_next_eval(c.env_steps)
         rundir.write_metrics(self.run_dir, c.history)
         log.evaluation(row)
         c.next_checkpoint = c.env_steps + self.spec.train.checkpoint_every
         self.save()
+
+    def _schedule_next_eval(self, evaluated_at: int) -> None:
+        """The next multiple of eval_every after the last evaluation, and one at the budget."""
+        budget, every = self.spec.train.env_steps, self.spec.train.eval_every
+        self.counters.next_eval = (sys.maxsize if evaluated_at >= budget
+                                   else min((evaluated_at // every + 1) * every, budget))

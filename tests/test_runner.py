@@ -84,9 +84,20 @@ def test_a_finished_run_does_not_train_again(tmp_path):
 
 def test_a_directory_made_by_another_spec_is_refused(tmp_path):
     path = spec_file(tmp_path)
-    Runner(load_spec(path, ["train.env_steps=100"]), run_dir=tmp_path / "r", quiet=True).run()
-    with pytest.raises(DataError, match="made by a different spec.*train.env_steps"):
+    Runner(load_spec(path, ["eval.episodes=2"]), run_dir=tmp_path / "r", quiet=True).run()
+    with pytest.raises(DataError, match="made by a different spec.*eval.episodes"):
         Runner(load_spec(path), run_dir=tmp_path / "r", quiet=True).run()
+
+
+def test_a_larger_budget_extends_a_run_to_the_result_of_a_fresh_one(tmp_path):
+    path = spec_file(tmp_path)
+    straight = Runner(load_spec(path), run_dir=tmp_path / "straight", quiet=True).run()
+    Runner(load_spec(path, ["train.env_steps=200"]), run_dir=tmp_path / "r", quiet=True).run()
+    extended = Runner(load_spec(path), run_dir=tmp_path / "r", quiet=True).run()
+    assert without_wall_time(extended) == without_wall_time(straight)
+    assert [b["env_steps"] for b in rundir.read_spec(tmp_path / "r")["budget_history"]] == [200]
+    with pytest.raises(DataError, match="train.env_steps.*may only grow"):
+        Runner(load_spec(path, ["train.env_steps=200"]), run_dir=tmp_path / "r", quiet=True).run()
 
 
 def test_nothing_to_learn_from_is_an_error(tmp_path):
