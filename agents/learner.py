@@ -17,8 +17,8 @@ The optional behaviour-cloning term (`bc_weight`, not in the paper) reads the sa
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any, Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal, Mapping
 
 import jax
 import jax.numpy as jnp
@@ -29,6 +29,33 @@ from symrl.api import Batch, Spaces
 from symrl.agents import sac_losses as L
 from symrl.agents.networks import Networks
 from symrl.agents.squash import mode, sample_and_log_prob, squash_bijector
+from symrl.errors import SpecError
+
+
+@dataclass(frozen=True)
+class SoftActorCriticConfig:
+    """The spec parameters every SAC-family agent shares, at the paper's values; each agent's
+    config adds its batch shape and networks."""
+
+    lr: float = field(default=3e-4, metadata={"gt": 0.0})
+    alpha_lr: float = field(default=1e-3, metadata={"gt": 0.0})
+    gamma: float = field(default=0.9, metadata={"min": 0.0, "max": 1.0})
+    tau: float = field(default=0.005, metadata={"min": 0.0, "max": 1.0})
+    init_alpha: float = field(default=0.1, metadata={"gt": 0.0})
+    hidden: tuple[int, ...] = (128, 128)
+    squash: Literal["tanh", "radial"] = "radial"
+    # Not in the paper: a behaviour-cloning pull towards the demonstrations (see docs/profiles.md)
+    bc_weight: float = field(default=0.0, metadata={"min": 0.0})
+
+    def __post_init__(self) -> None:
+        if not self.hidden or min(self.hidden) < 1:
+            raise SpecError(f"params.hidden: expected positive layer sizes, got {self.hidden}")
+
+    def learner_settings(self, **symmetry: Any) -> "LearnerSettings":
+        """These numbers plus the agent's symmetry flags (augment, copies, aux weights)."""
+        return LearnerSettings(lr=self.lr, alpha_lr=self.alpha_lr, gamma=self.gamma, tau=self.tau,
+                               init_alpha=self.init_alpha, squash=self.squash,
+                               bc_weight=self.bc_weight, **symmetry)
 
 
 @dataclass(frozen=True)

@@ -10,38 +10,27 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from symrl.api import Spaces
-from symrl.agents.learner import LearnerSettings, SoftActorCritic, copies_for
+from symrl.agents.learner import SoftActorCritic, SoftActorCriticConfig, copies_for
 from symrl.agents.networks import NetTypes, build_networks, plain_types
-from symrl.agents.sac import settings_of
 from symrl.errors import SpecError
 from symrl.registry import register_agent
 
 
 @dataclass(frozen=True)
-class RSACConfig:
+class RSACConfig(SoftActorCriticConfig):
     batch_size: int = field(default=32, metadata={"min": 1})
     seq_len: int = field(default=200, metadata={"min": 1, "max": 200})
-    lr: float = field(default=3e-4, metadata={"gt": 0.0})
-    alpha_lr: float = field(default=1e-3, metadata={"gt": 0.0})
-    gamma: float = field(default=0.9, metadata={"min": 0.0, "max": 1.0})
-    tau: float = field(default=0.005, metadata={"min": 0.0, "max": 1.0})
-    init_alpha: float = field(default=0.1, metadata={"gt": 0.0})
     obs_embed: int = field(default=32, metadata={"min": 1})
     action_embed: int = field(default=16, metadata={"min": 1})
     rnn: Literal["lstm", "gru"] = "lstm"
     rnn_hidden: int = field(default=128, metadata={"min": 1})
-    hidden: tuple[int, ...] = (128, 128)
-    squash: Literal["tanh", "radial"] = "radial"
-    # Not in the paper: a behaviour-cloning pull towards the demonstrations (see docs/profiles.md)
-    bc_weight: float = field(default=0.0, metadata={"min": 0.0})
     augment: bool = False
     group_samples: int = field(default=0, metadata={"min": 0})
     critic_aux_weight: float = field(default=0.0, metadata={"min": 0.0})
     actor_aux_weight: float = field(default=0.0, metadata={"min": 0.0})
 
     def __post_init__(self) -> None:
-        if not self.hidden or min(self.hidden) < 1:
-            raise SpecError(f"params.hidden: expected positive layer sizes, got {self.hidden}")
+        super().__post_init__()
         if self.group_samples == 1 and self.uses_symmetry:
             raise SpecError("params.group_samples: 1 keeps only the original history, so "
                             "augmentation and aux losses would do nothing; use 0 (all) or ≥ 2")
@@ -73,8 +62,8 @@ def make_recurrent(config: RSACConfig, spaces: Spaces, types: NetTypes) -> SoftA
         obs_embed=config.obs_embed, action_embed=config.action_embed, rnn=config.rnn,
         rnn_hidden=config.rnn_hidden))
     copies = copies_for(config.group_samples, spaces.group.order) if config.uses_symmetry else 1
-    return SoftActorCritic(nets, spaces, LearnerSettings(
-        **settings_of(config), augment=config.augment, copies=copies,
+    return SoftActorCritic(nets, spaces, config.learner_settings(
+        augment=config.augment, copies=copies,
         critic_aux_weight=config.critic_aux_weight, actor_aux_weight=config.actor_aux_weight))
 
 
