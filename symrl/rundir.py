@@ -16,6 +16,10 @@ from symrl.spec import Spec
 SPEC_FILE, METRICS_FILE, CHECKPOINT_FILE, POLICY_FILE = (
     "spec.yaml", "metrics.csv", "checkpoint.pkl", "policy.pkl")
 BUDGET_FIELD = "train.env_steps"
+# metrics.csv starts with these, in this order, then the training metrics A→Z: a fixed order,
+# because a row restored from a checkpoint comes back with its keys sorted.
+LEADING_COLUMNS = ("env_steps", "updates", "episodes", "success_rate", "mean_length", "mean_return",
+                   "eval_diverged", "diverged_episodes", "wall_time_s")
 _PACKAGES = ("symrl", "jax", "jaxlib", "dm-haiku", "optax", "rlax", "distrax", "dm-control",
              "mujoco", "sympy", "numpy")
 
@@ -105,9 +109,8 @@ def write_metrics(run_dir: Path, rows: Sequence[dict[str, Any]]) -> None:
     """Rewrite metrics.csv from the evaluation history (so a resumed run has no duplicates)."""
     if not rows:
         return
-    fields = list(rows[0])
-    for row in rows:
-        fields += [k for k in row if k not in fields]
+    present = {k for row in rows for k in row}
+    fields = [k for k in LEADING_COLUMNS if k in present] + sorted(present - set(LEADING_COLUMNS))
     tmp = run_dir / f".{METRICS_FILE}.tmp"
     with open(tmp, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=fields)

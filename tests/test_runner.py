@@ -73,6 +73,9 @@ def test_a_killed_run_resumes_to_the_same_result(tmp_path):
     resumed = Runner(load_spec(path), run_dir=tmp_path / "killed", quiet=True).run()
     assert 0 < saves[-1] < straight[-1]["env_steps"]
     assert without_wall_time(resumed) == without_wall_time(straight)
+    headers = [(tmp_path / name / rundir.METRICS_FILE).read_text().splitlines()[0]
+               for name in ("straight", "killed")]
+    assert headers[0] == headers[1] and headers[0].startswith("env_steps,updates,episodes,success_rate")
 
 
 def test_a_finished_run_does_not_train_again(tmp_path):
