@@ -23,11 +23,11 @@ class Cap:
 PROFILES: dict[str, dict[str, Any]] = {
     # The paper: 100k env steps, batch 32 whole episodes, all |G| copies, eval every 1000 steps.
     "paper": {},
-    # Learns on 2 CPU cores in about an hour: 10k env steps, 8 windows of 64 steps, 4 of the |G|
-    # group copies per batch (RSAC-Aug-Aux, FxyR4: 112 ms per update measured on the 2-core CI
-    # machine under load, against 4.9 s for the paper's 32 × 200 × 8).
+    # Learns on one CPU core in about an hour: 20k env steps, 8 windows of 64 steps, 4 of the |G|
+    # group copies per batch (RSAC-Aug-Aux, FxyR4: about 0.12 s per update on one core, against
+    # 1.7 s on two for the paper's 32 × 200 × 8).  10k steps were too few for 2 of 3 seeds.
     "cpu": {
-        "train.env_steps": 10_000,
+        "train.env_steps": 20_000,
         "agent.params.batch_size": 8,
         "agent.params.seq_len": 64,
         "agent.params.group_samples": 4,
