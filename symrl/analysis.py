@@ -19,13 +19,18 @@ METRICS = {"success_rate": "evaluation success rate", "mean_return": "evaluation
 
 
 def expand_run_dirs(paths: Sequence[str]) -> list[Path]:
-    """Run directories given directly or found below the given folders (runs/square_FxyR4)."""
+    """Run directories given directly or found below the given folders (runs/square_FxyR4).
+
+    Below a folder, runs that have not evaluated yet are left out, so a sweep in progress can be
+    plotted; a run directory named directly must have metrics.
+    """
     found: list[Path] = []
     for p in map(Path, paths):
         if (p / rundir.SPEC_FILE).exists():
             found.append(p)
         else:
-            found += sorted(q.parent for q in p.glob(f"**/{rundir.SPEC_FILE}"))
+            found += sorted(q.parent for q in p.glob(f"**/{rundir.SPEC_FILE}")
+                            if (q.parent / rundir.METRICS_FILE).exists())
     if not found:
         raise DataError(f"{', '.join(paths)}: no run directories found (no {rundir.SPEC_FILE})")
     return found
@@ -38,7 +43,11 @@ def _label(run: Path) -> tuple[str, str]:
 
 def curves(runs: Sequence[Path], metric: str = "success_rate"
            ) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray, int]]:
-    """(spec, agent) → (env steps, mean, std over seeds of `metric`, number of seeds)."""
+    """(spec, agent) → (env steps, mean, std over seeds of `metric`, number of seeds).
+
+    Seeds are interpolated onto the union of their evaluation steps; past its last evaluation a
+    seed drops out of the mean rather than repeating its last value (runs still going).
+    """
     grouped = defaultdict(list)
     for run in runs:
         rows = rundir.read_metrics(run)
@@ -47,8 +56,8 @@ def curves(runs: Sequence[Path], metric: str = "success_rate"
     out = {}
     for key, series in grouped.items():
         grid = np.unique(np.concatenate([s for s, _ in series]))
-        values = np.stack([np.interp(grid, s, v) for s, v in series])
-        out[key] = (grid, values.mean(0), values.std(0), len(series))
+        values = np.stack([np.interp(grid, s, v, right=np.nan) for s, v in series])
+        out[key] = (grid, np.nanmean(values, 0), np.nanstd(values, 0), len(series))
     return out
 
 
