@@ -45,18 +45,21 @@ def curves(runs: Sequence[Path], metric: str = "success_rate"
            ) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray, int]]:
     """(spec, agent) → (env steps, mean, std over seeds of `metric`, number of seeds).
 
-    Seeds are interpolated onto the union of their evaluation steps; past its last evaluation a
-    seed drops out of the mean rather than repeating its last value (runs still going).
+    Seeds are interpolated onto the union of their evaluation steps.  A finished run keeps its
+    last value to the end (runs end a few steps apart, after the episode that crosses the
+    budget); a run still going drops out of the mean after its last evaluation.
     """
     grouped = defaultdict(list)
     for run in runs:
         rows = rundir.read_metrics(run)
-        grouped[_label(run)].append((np.array([r["env_steps"] for r in rows]),
-                                     np.array([r[metric] for r in rows])))
+        steps = np.array([r["env_steps"] for r in rows])
+        finished = steps[-1] >= rundir.read_spec(run)["spec"]["train"]["env_steps"]
+        grouped[_label(run)].append((steps, np.array([r[metric] for r in rows]), finished))
     out = {}
     for key, series in grouped.items():
-        grid = np.unique(np.concatenate([s for s, _ in series]))
-        values = np.stack([np.interp(grid, s, v, right=np.nan) for s, v in series])
+        grid = np.unique(np.concatenate([s for s, _, _ in series]))
+        values = np.stack([np.interp(grid, s, v, right=v[-1] if done else np.nan)
+                           for s, v, done in series])
         out[key] = (grid, np.nanmean(values, 0), np.nanstd(values, 0), len(series))
     return out
 

@@ -43,22 +43,25 @@ def test_parse_seeds():
         parse_seeds("a-b")
 
 
-def fake_run(path, agent, steps, success):
+def fake_run(path, agent, steps, success, budget=200):
     path.mkdir(parents=True)
-    (path / rundir.SPEC_FILE).write_text(f"spec: {{agent: {{name: {agent}}}}}\nsource: point.yaml\n")
+    (path / rundir.SPEC_FILE).write_text(
+        f"spec: {{agent: {{name: {agent}}}, train: {{env_steps: {budget}}}}}\nsource: point.yaml\n")
     if steps:
         rundir.write_metrics(path, [{"env_steps": n, "success_rate": s, "mean_length": 10.0}
                                     for n, s in zip(steps, success)])
 
 
-def test_a_seed_still_running_drops_out_of_the_mean_after_its_last_evaluation(tmp_path):
-    fake_run(tmp_path / "a" / "seed0", "rsac", [0, 100, 200], [0.0, 1.0, 1.0])
-    fake_run(tmp_path / "a" / "seed1", "rsac", [0, 100], [0.0, 0.0])
-    fake_run(tmp_path / "a" / "seed2", "rsac", [], [])                 # not evaluated yet
+def test_a_seed_still_running_drops_out_of_the_mean_and_a_finished_one_holds_its_end(tmp_path):
+    fake_run(tmp_path / "a" / "seed0", "rsac", [0, 100, 230], [0.0, 1.0, 1.0])
+    fake_run(tmp_path / "a" / "seed1", "rsac", [0, 100], [0.0, 0.0])           # still going
+    fake_run(tmp_path / "a" / "seed2", "rsac", [0, 100, 210], [0.0, 0.0, 0.5])  # finished first
+    fake_run(tmp_path / "a" / "seed3", "rsac", [], [])                          # not evaluated yet
     runs = expand_run_dirs([str(tmp_path)])
-    assert [r.name for r in runs] == ["seed0", "seed1"]
+    assert [r.name for r in runs] == ["seed0", "seed1", "seed2"]
     steps, mean, std, n = curves(runs)[("point", "rsac")]
-    assert list(steps) == [0, 100, 200] and list(mean) == [0.0, 0.5, 1.0] and std[-1] == 0 and n == 2
+    assert list(steps) == [0, 100, 210, 230] and n == 3
+    assert mean[1] == 1 / 3 and mean[-1] == 0.75 and std[-1] == 0.25
 
 
 def test_local_sweep_then_plot_table_and_eval(tmp_path, plugin_env, capsys):
