@@ -18,29 +18,29 @@ spec:
   agent:
     name: rsac_aug_aux
     params:
-      batch_size: 8
-      seq_len: 64
       lr: 0.0003
       alpha_lr: 0.001
       gamma: 0.9
       tau: 0.005
       init_alpha: 0.1
-      obs_embed: 32
-      action_embed: 16
-      rnn: lstm
-      rnn_hidden: 128
       hidden:
       - 128
       - 128
       squash: radial
       bc_weight: 0.0
+      batch_size: 8
+      seq_len: 64
+      obs_embed: 32
+      action_embed: 16
+      rnn: lstm
+      rnn_hidden: 128
       augment: true
       group_samples: 4
       critic_aux_weight: 1.0
       actor_aux_weight: 1.0
   train:
     seed: 0
-    env_steps: 10000
+    env_steps: 20000
     demos: 100
     demo_dir: null
     warmup_steps: 0
@@ -67,3 +67,6 @@ versions:
   sympy: 1.14.0
   numpy: 2.4.6
 git_revision: 512ddf938925df544ef43e31c388ef3c91fbb784
+budget_history:
+- env_steps: 10000
+  extended_by: 443f419d4645f9bc3153f504734685d6cce815a1
