@@ -36,9 +36,9 @@ def expand_run_dirs(paths: Sequence[str]) -> list[Path]:
     return found
 
 
-def _label(run: Path) -> tuple[str, str]:
-    spec = rundir.read_spec(run)["spec"]
-    return Path(rundir.read_spec(run).get("source", "run")).stem, spec["agent"]["name"]
+def _label(record: dict) -> tuple[str, str]:
+    """(spec file stem, agent) of a run's spec.yaml record."""
+    return Path(record.get("source", "run")).stem, record["spec"]["agent"]["name"]
 
 
 def curves(runs: Sequence[Path], metric: str = "success_rate"
@@ -51,10 +51,10 @@ def curves(runs: Sequence[Path], metric: str = "success_rate"
     """
     grouped = defaultdict(list)
     for run in runs:
-        rows = rundir.read_metrics(run)
+        rows, record = rundir.read_metrics(run), rundir.read_spec(run)
         steps = np.array([r["env_steps"] for r in rows])
-        finished = steps[-1] >= rundir.read_spec(run)["spec"]["train"]["env_steps"]
-        grouped[_label(run)].append((steps, np.array([r[metric] for r in rows]), finished))
+        finished = steps[-1] >= rundir.budget(record["spec"])
+        grouped[_label(record)].append((steps, np.array([r[metric] for r in rows]), finished))
     out = {}
     for key, series in grouped.items():
         grid = np.unique(np.concatenate([s for s, _, _ in series]))
@@ -103,8 +103,9 @@ def table(runs: Sequence[Path]) -> list[str]:
         rows = rundir.read_metrics(run)[-CONVERGED_EVALS:]
         demo_file = run / DEMO_STATS_FILE
         demo = json.loads(demo_file.read_text()) if demo_file.exists() else None
-        grouped[_label(run)].append((np.mean([r["mean_length"] for r in rows]),
-                                     np.mean([r["success_rate"] for r in rows]), demo))
+        label = _label(rundir.read_spec(run))
+        grouped[label].append((np.mean([r["mean_length"] for r in rows]),
+                               np.mean([r["success_rate"] for r in rows]), demo))
     lines = [f"{'spec':22s} {'agent':14s} {'seeds':>5s} {'success':>8s} {'converged length':>17s} "
              f"{'demo length':>12s}"]
     for (spec, agent), values in sorted(grouped.items()):

@@ -58,7 +58,8 @@ def prepare(run_dir: Path, spec: Spec) -> bool:
     A directory made by a different spec is refused, never overwritten.  The one change accepted
     is a larger `train.env_steps`: training only stops later, so a run extended from N to M steps
     ends where a fresh M-step run would when N is a multiple of `eval_every` (otherwise it keeps
-    its extra evaluation at N).  `budget_history` keeps each old budget and the code revision that extended it.
+    its extra evaluation at N).  `budget_history` keeps each old budget and the code revision
+    that extended it.
     """
     spec_path = run_dir / SPEC_FILE
     resolved = spec.resolved()
@@ -69,8 +70,8 @@ def prepare(run_dir: Path, spec: Spec) -> bool:
         except (yaml.YAMLError, KeyError, TypeError):
             raise DataError(f"{spec_path}: unreadable run spec; refusing to overwrite {run_dir}") from None
         diff = sorted(_diff(stored, resolved))
-        if diff == [BUDGET_FIELD] and _budget(resolved) > _budget(stored):
-            extension = {"env_steps": _budget(stored), "extended_by": provenance()["git_revision"]}
+        if diff == [BUDGET_FIELD] and budget(resolved) > budget(stored):
+            extension = {"env_steps": budget(stored), "extended_by": provenance()["git_revision"]}
             record["budget_history"] = [*record.get("budget_history", []), extension]
             record["spec"] = resolved
             spec_path.write_text(yaml.safe_dump(record, sort_keys=False))
@@ -85,8 +86,10 @@ def prepare(run_dir: Path, spec: Spec) -> bool:
     return False
 
 
-def _budget(resolved: dict[str, Any]) -> int:
-    return resolved["train"]["env_steps"]
+def budget(resolved: dict[str, Any]) -> int:
+    """The env-step budget (BUDGET_FIELD) of a resolved spec."""
+    section, key = BUDGET_FIELD.split(".")
+    return resolved[section][key]
 
 
 def read_spec(run_dir: Path) -> dict[str, Any]:
