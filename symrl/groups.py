@@ -1,6 +1,6 @@
 """Finite orthogonal matrix groups from exact generators.
 
-A group is declared by its generators, square matrices written in sympy syntax.  The closure is
+A group is declared by its generators, square matrices of exact entries (`symrl.exact`).  The closure is
 found by breadth-first search on float matrices (fast), then proved exactly with sympy: every
 element is an exact product of generators and every product of an element with a generator is
 exactly an element, so the set is closed and is the group the generators generate.
@@ -19,15 +19,13 @@ from typing import Any, Sequence
 import numpy as np
 import sympy as sp
 import yaml
-from sympy.parsing.sympy_parser import parse_expr
 
 from symrl.errors import GroupError
+from symrl.exact import ExpressionError, parse_exact
 from symrl.naming import closest
 
 MAX_ORDER = 1024
 _KEY_DECIMALS = 9
-_PARSE_NAMES = {name: getattr(sp, name) for name in (
-    "sqrt", "cos", "sin", "tan", "pi", "Rational", "Integer", "root", "acos", "asin", "atan")}
 _X = sp.Symbol("x")
 _ALIAS = re.compile(r"^(?P<kind>[CD])(?P<n>[1-9][0-9]*)$")
 
@@ -108,7 +106,7 @@ def _degrees(radians: float) -> float:
 
 
 def parse_matrix(entry: Any, where: str) -> sp.ImmutableMatrix:
-    """Parse one generator (list of rows of sympy-syntax entries) into an exact matrix."""
+    """Parse one generator (list of rows of exact entries, `symrl.exact`) into an exact matrix."""
     if not isinstance(entry, list) or not entry:
         raise GroupError(f"{where}: expected a non-empty list of rows, got {entry!r}")
     if not all(isinstance(row, list) and row for row in entry):
@@ -121,22 +119,10 @@ def parse_matrix(entry: Any, where: str) -> sp.ImmutableMatrix:
 
 
 def _parse_entry(value: Any, where: str) -> sp.Expr:
-    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise GroupError(f"{where}: expected a number or a sympy expression, got {value!r}")
-    if isinstance(value, float):
-        return sp.Rational(repr(value))
     try:
-        expr = sp.sympify(value) if isinstance(value, int) else parse_expr(
-            value, local_dict=dict(_PARSE_NAMES), global_dict={"__builtins__": {}, **_PARSE_NAMES,
-                                                               "Integer": sp.Integer, "Float": sp.Float})
-    except NameError:
-        raise GroupError(f"{where}: unknown name in {value!r} (allowed: numbers, "
-                         f"{', '.join(sorted(_PARSE_NAMES))})") from None
-    except Exception as exc:  # sympy raises many types for bad syntax
-        raise GroupError(f"{where}: cannot parse {value!r} ({type(exc).__name__})") from None
-    if not isinstance(expr, sp.Expr) or expr.free_symbols or not expr.is_real:
-        raise GroupError(f"{where}: {value!r} is not a real constant")
-    return expr
+        return parse_exact(value)
+    except ExpressionError as exc:
+        raise GroupError(f"{where}: {exc}") from None
 
 
 def is_zero(expr: sp.Expr) -> bool:

@@ -20,13 +20,18 @@ class TrainedPolicy:
         stored = rundir.read_spec(self.run_dir)
         self.spec: Spec = spec_from_data(stored["spec"], str(self.run_dir / rundir.SPEC_FILE),
                                          name=Path(stored.get("source", "run")).stem)
+        rundir.refuse_legacy(self.run_dir)
         path = self.run_dir / rundir.POLICY_FILE
         if not path.exists():
             path = self.run_dir / rundir.CHECKPOINT_FILE
         if not path.exists():
             raise DataError(f"{self.run_dir}: no {rundir.POLICY_FILE} or checkpoint yet")
         self.task, self.spaces, self.agent = build(self.spec)
-        self.state = jax.tree_util.tree_map(jax.numpy.asarray, checkpoint.load(path)["agent_state"])
+        stored = checkpoint.load(path)
+        if "agent_state" not in stored:
+            raise DataError(f"{path}: not a symrl policy (no agent_state)")
+        self.state = checkpoint.restructure(stored["agent_state"],
+                                            self.agent.init(jax.random.PRNGKey(0)), str(path))
         self.key = jax.random.PRNGKey(0)
 
     def actor(self):

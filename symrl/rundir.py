@@ -14,7 +14,9 @@ from symrl.errors import DataError
 from symrl.spec import Spec
 
 SPEC_FILE, METRICS_FILE, CHECKPOINT_FILE, POLICY_FILE = (
-    "spec.yaml", "metrics.csv", "checkpoint.pkl", "policy.pkl")
+    "spec.yaml", "metrics.csv", "checkpoint.npz", "policy.npz")
+# Older symrl pickled these; a pickle can run code on load, so such directories are refused.
+LEGACY_PICKLES = ("checkpoint.pkl", "policy.pkl")
 BUDGET_FIELD = "train.env_steps"
 # metrics.csv starts with these, in this order, then the training metrics A→Z: a fixed order,
 # because a row restored from a checkpoint comes back with its keys sorted.
@@ -61,6 +63,7 @@ def prepare(run_dir: Path, spec: Spec) -> bool:
     its extra evaluation at N).  `budget_history` keeps each old budget and the code revision
     that extended it.
     """
+    refuse_legacy(run_dir)
     spec_path = run_dir / SPEC_FILE
     resolved = spec.resolved()
     if spec_path.exists():
@@ -84,6 +87,15 @@ def prepare(run_dir: Path, spec: Spec) -> bool:
     spec_path.write_text(yaml.safe_dump({"spec": resolved, "source": spec.source,
                                          **provenance()}, sort_keys=False))
     return False
+
+
+def refuse_legacy(run_dir: Path) -> None:
+    """A one-line refusal for run directories that an older symrl wrote with pickle."""
+    found = [name for name in LEGACY_PICKLES if (Path(run_dir) / name).exists()]
+    if found:
+        raise DataError(f"{run_dir}: {found[0]} was written by an older symrl as a pickle, which "
+                        "can run code when read; symrl reads only .npz checkpoints, so retrain "
+                        "into a new run directory")
 
 
 def budget(resolved: dict[str, Any]) -> int:

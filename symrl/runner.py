@@ -29,7 +29,7 @@ from symrl.analysis import DEMO_STATS_FILE
 from symrl.api import Agent, Spaces
 from symrl.buffer import Episode, EpisodeBuffer
 from symrl.demo_cache import demos_for_run
-from symrl.errors import SymrlError
+from symrl.errors import DataError, SymrlError
 from symrl.groups import load_group
 from symrl.reps import Layout
 from symrl.runlog import RunLogger
@@ -228,15 +228,21 @@ class Runner:
             self.on_checkpoint(self)
 
     def restore(self) -> None:
-        payload = checkpoint.load(self.run_dir / rundir.CHECKPOINT_FILE)
-        self.state = jax.tree_util.tree_map(jax.numpy.asarray, payload["agent_state"])
-        self.buffer.load_state_dict(payload["buffer"])
-        self.np_rng.bit_generator.state = payload["np_rng"]
-        self.key = jax.numpy.asarray(payload["key"])
-        set_random_state(env_random(self.env), payload["env_random"])
-        set_random_state(env_random(self.eval_env), payload["eval_env_random"])
-        self.counters = Counters(**payload["counters"])
-        self.last_metrics = payload["last_metrics"]
+        path = self.run_dir / rundir.CHECKPOINT_FILE
+        payload = checkpoint.load(path)
+        try:
+            self.state = checkpoint.restructure(payload["agent_state"],
+                                                self.agent.init(jax.random.PRNGKey(0)), str(path))
+            self.buffer.load_state_dict(payload["buffer"])
+            self.np_rng.bit_generator.state = payload["np_rng"]
+            self.key = jax.numpy.asarray(payload["key"])
+            set_random_state(env_random(self.env), payload["env_random"])
+            set_random_state(env_random(self.eval_env), payload["eval_env_random"])
+            self.counters = Counters(**payload["counters"])
+            self.last_metrics = dict(payload["last_metrics"])
+        except (KeyError, TypeError, ValueError, IndexError) as exc:
+            raise DataError(f"{path}: not a checkpoint of this run ({type(exc).__name__}: "
+                            f"{str(exc).splitlines()[0] if str(exc) else 'malformed'})") from None
         if self.counters.history:        # the budget may have grown since (rundir.prepare)
             self._schedule_next_eval(self.counters.history[-1]["env_steps"])
 

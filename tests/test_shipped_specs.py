@@ -44,7 +44,7 @@ def test_shipped_peg_spec_runs_end_to_end(name, runs_root, capsys):
 def test_generalisation_and_replay(runs_root, tmp_path, capsys):
     """The triangle policy evaluated on the pentagon (the paper's study), and its video."""
     run = runs_root / "triangle_R3" / "rsac_aug_aux" / "seed0"
-    if not (run / "policy.pkl").exists():  # when run on its own
+    if not (run / rundir.POLICY_FILE).exists():  # when run on its own
         assert main(["run", "triangle_R3", *TINY, "--runs-root", str(runs_root)]) == 0
     result = TrainedPolicy(run).evaluate(load_spec("pentagon_R5"), episodes=2)
     assert result["episodes"] == 2 and 0.0 <= result["success_rate"] <= 1.0
