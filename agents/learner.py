@@ -44,8 +44,11 @@ class SoftActorCriticConfig:
     init_alpha: float = field(default=0.1, metadata={"gt": 0.0})
     hidden: tuple[int, ...] = (128, 128)
     squash: Literal["tanh", "radial"] = "radial"
-    # Not in the paper: a behaviour-cloning pull towards the demonstrations (see docs/profiles.md)
+    # Not in the paper (docs/profiles.md): a behaviour-cloning pull towards the demonstrations,
+    # LayerNorm in the critic's hidden layers, TD targets clipped to the task's return bounds
     bc_weight: float = field(default=0.0, metadata={"min": 0.0})
+    critic_layer_norm: bool = False
+    td_clip: bool = False
 
     def __post_init__(self) -> None:
         if not self.hidden or min(self.hidden) < 1:
@@ -55,7 +58,7 @@ class SoftActorCriticConfig:
         """These numbers plus the agent's symmetry flags (augment, copies, aux weights)."""
         return LearnerSettings(lr=self.lr, alpha_lr=self.alpha_lr, gamma=self.gamma, tau=self.tau,
                                init_alpha=self.init_alpha, squash=self.squash,
-                               bc_weight=self.bc_weight, **symmetry)
+                               bc_weight=self.bc_weight, td_clip=self.td_clip, **symmetry)
 
 
 @dataclass(frozen=True)
@@ -69,6 +72,7 @@ class LearnerSettings:
     init_alpha: float
     squash: str
     bc_weight: float = 0.0             # actor pulled towards demonstrated actions (0: the paper)
+    td_clip: bool = False              # TD targets clipped to the task's return bounds
     augment: bool = False              # TD and actor losses over all K copies
     copies: int = 1                    # K histories per sampled history (1 = no symmetry)
     critic_aux_weight: float = 0.0
@@ -84,6 +88,9 @@ class SoftActorCritic:
         self.rho_obs = jnp.asarray(spaces.rho_obs, jnp.float32)
         self.rho_act = jnp.asarray(spaces.rho_act, jnp.float32)
         self.target_entropy = -float(spaces.action_dim)
+        if settings.td_clip and spaces.return_bounds is None:
+            raise SpecError("params.td_clip: the task declares no return_bounds(gamma) to clip to")
+        self.td_range = spaces.return_bounds(settings.gamma) if settings.td_clip else None
         self.actor_opt = optax.adam(settings.lr)
         self.critic_opt = optax.adam(settings.lr)
         self.alpha_opt = optax.adam(settings.alpha_lr)
@@ -150,6 +157,8 @@ class SoftActorCritic:
             next_q1, next_q2 = nets.critic_q(target, zt[:, 1:], obs[:, 1:], pi_action[:, 1:])
             y = L.soft_td_target(batch.rewards, batch.discounts, s.gamma, next_q1, next_q2,
                                  log_prob[:, 1:], alpha)
+            if self.td_range is not None:
+                y = jnp.clip(y, *self.td_range)
             td = L.critic_td_loss(q1, q2, y, loss_mask)
             # actor loss on the critic's encoding (critic frozen: before its step)
             frozen = jax.lax.stop_gradient

@@ -97,37 +97,65 @@ class EquiLinear(hk.Module):
         return jnp.concatenate(rows, axis=0).T                      # (fin.dim, fout.dim)
 
     def bias(self) -> jax.Array:
-        parts = []
-        for i, (rout, mout) in enumerate(self.fout.blocks):
-            basis = equivariant_basis(trivial_rep(rout.shape[0]), rout, self.fin.generators)[..., 0]
-            if basis.shape[0] == 0:
-                parts.append(jnp.zeros((mout * rout.shape[-1],)))
-                continue
-            c = hk.get_parameter(f"b{i}", (mout, basis.shape[0]), init=jnp.zeros)
-            parts.append((c @ jnp.asarray(basis, c.dtype)).reshape(-1))
-        return jnp.concatenate(parts)
+        return invariant_vector(self.fout, "b", jnp.zeros)
 
     def __call__(self, x: jax.Array) -> jax.Array:
         y = x @ self.weight()
         return y + self.bias() if self.use_bias else y
 
 
+def invariant_vector(ftype: FeatureType, prefix: str, init: Callable) -> jax.Array:
+    """A learned vector of `ftype` that every group element fixes (per block: the invariant
+    basis; for the trivial group, one free entry per feature)."""
+    parts = []
+    for i, (rep, mult) in enumerate(ftype.blocks):
+        basis = equivariant_basis(trivial_rep(rep.shape[0]), rep, ftype.generators)[..., 0]
+        if basis.shape[0] == 0:
+            parts.append(jnp.zeros((mult * rep.shape[-1],)))
+            continue
+        c = hk.get_parameter(f"{prefix}{i}", (mult, basis.shape[0]), init=init)
+        parts.append((c @ jnp.asarray(basis, c.dtype)).reshape(-1))
+    return jnp.concatenate(parts)
+
+
+class EquiLayerNorm(hk.Module):
+    """Layer normalisation that commutes with the group: the mean and variance over all features
+    are invariant under the permutation representations of hidden features, and the learned
+    scale and offset are invariant vectors.  With the trivial group it is ordinary LayerNorm."""
+
+    def __init__(self, ftype: FeatureType, eps: float = 1e-5, name: str | None = None):
+        super().__init__(name=name)
+        self.ftype, self.eps = ftype, eps
+
+    def __call__(self, x: jax.Array) -> jax.Array:
+        mean = jnp.mean(x, axis=-1, keepdims=True)
+        var = jnp.var(x, axis=-1, keepdims=True)
+        scale = invariant_vector(self.ftype, "scale", jnp.ones)
+        offset = invariant_vector(self.ftype, "offset", jnp.zeros)
+        return (x - mean) * jax.lax.rsqrt(var + self.eps) * scale + offset
+
+
 class MLP(hk.Module):
-    """ReLU layers between regular-feature types, then a linear output layer."""
+    """ReLU layers between regular-feature types, then a linear output layer.
+
+    layer_norm: normalise each hidden layer before its ReLU (RLPD's critic, Ball et al. 2023):
+    it bounds how far the output can extrapolate to inputs the data never showed.
+    """
 
     def __init__(self, types: NetTypes, fin: FeatureType, sizes: tuple[int, ...],
-                 fout: FeatureType, name: str | None = None):
+                 fout: FeatureType, layer_norm: bool = False, name: str | None = None):
         super().__init__(name=name)
         self.layers = []
         for n in sizes:
             fh = types.hidden(n)
-            self.layers.append(EquiLinear(fin, fh))
+            norm = EquiLayerNorm(fh) if layer_norm else (lambda x: x)
+            self.layers.append((EquiLinear(fin, fh), norm))
             fin = fh
         self.out = EquiLinear(fin, fout, scale=OUTPUT_SCALE)
 
     def __call__(self, x: jax.Array) -> jax.Array:
-        for layer in self.layers:
-            x = jax.nn.relu(layer(x))
+        for layer, norm in self.layers:
+            x = jax.nn.relu(norm(layer(x)))
         return self.out(x)
 
 
@@ -266,14 +294,14 @@ class TwinQHead(hk.Module):
     """(encoding, obs, action) → (Q1, Q2), both invariant."""
 
     def __init__(self, types: NetTypes, f_encoding: FeatureType | None, shortcut: int,
-                 sizes: tuple[int, ...], name: str | None = None):
+                 sizes: tuple[int, ...], layer_norm: bool = False, name: str | None = None):
         super().__init__(name=name)
         f_oa = types.obs + types.act
         self.shortcut = EquiLinear(f_oa, types.hidden(shortcut), name="shortcut") \
             if f_encoding is not None else None
         fin = f_oa if f_encoding is None else f_encoding + types.hidden(shortcut)
-        self.q1 = MLP(types, fin, sizes, types.invariant(1), name="q1")
-        self.q2 = MLP(types, fin, sizes, types.invariant(1), name="q2")
+        self.q1 = MLP(types, fin, sizes, types.invariant(1), layer_norm, name="q1")
+        self.q2 = MLP(types, fin, sizes, types.invariant(1), layer_norm, name="q2")
 
     def __call__(self, z: jax.Array | None, obs: jax.Array, action: jax.Array):
         x = jnp.concatenate([obs, action], axis=-1)
@@ -302,9 +330,11 @@ class Networks(NamedTuple):
     initial_carry: Callable
 
 
-def build_networks(types: NetTypes, sizes: tuple[int, ...], recurrent: dict | None) -> Networks:
+def build_networks(types: NetTypes, sizes: tuple[int, ...], recurrent: dict | None,
+                   critic_layer_norm: bool = False) -> Networks:
     """Actor and critic as pure functions.  recurrent=None: Markov MLPs on the observation
-    (the encoding is the observation itself); else dict(obs_embed, action_embed, rnn, rnn_hidden)."""
+    (the encoding is the observation itself); else dict(obs_embed, action_embed, rnn, rnn_hidden).
+    critic_layer_norm: LayerNorm in the Q heads' hidden layers (see `MLP`)."""
 
     def encoder(name: str):
         if recurrent is None:
@@ -329,7 +359,7 @@ def build_networks(types: NetTypes, sizes: tuple[int, ...], recurrent: dict | No
     @hk.multi_transform
     def critic():
         enc = encoder("encoder")
-        head = TwinQHead(types, f_enc, short_q, sizes, name="q")
+        head = TwinQHead(types, f_enc, short_q, sizes, critic_layer_norm, name="q")
 
         def init(obs, prev, action):
             z, _ = enc(obs, prev, None)

@@ -60,7 +60,7 @@ def make_recurrent(config: RSACConfig, spaces: Spaces, types: NetTypes) -> SoftA
     """The recurrent learner on `types` (plain or equivariant)."""
     nets = build_networks(types, config.hidden, dict(
         obs_embed=config.obs_embed, action_embed=config.action_embed, rnn=config.rnn,
-        rnn_hidden=config.rnn_hidden))
+        rnn_hidden=config.rnn_hidden), critic_layer_norm=config.critic_layer_norm)
     copies = copies_for(config.group_samples, spaces.group.order) if config.uses_symmetry else 1
     return SoftActorCritic(nets, spaces, config.learner_settings(
         augment=config.augment, copies=copies,

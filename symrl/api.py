@@ -29,6 +29,8 @@ class Task(Protocol):
     expert(seed): a privileged scripted policy for demonstrations, or None when the task has none;
       it is called as policy(env) -> action after each time step and may read the env's state.
     A task whose env has MuJoCo `physics` may also implement `PhysicsSymmetry`.
+    A task may also declare `return_bounds(gamma) -> (lo, hi)`: bounds on every discounted return
+      its rewards allow, which agents may use to keep TD targets in range (`td_clip`).
     """
 
     obs_layout: Layout
@@ -71,12 +73,14 @@ class Spaces:
     rho_obs: np.ndarray
     rho_act: np.ndarray
     regular: np.ndarray
+    return_bounds: Callable[[float], tuple[float, float]] | None = None
 
     @classmethod
-    def build(cls, obs_layout: Layout, action_layout: Layout, group: FiniteGroup) -> "Spaces":
+    def build(cls, obs_layout: Layout, action_layout: Layout, group: FiniteGroup,
+              return_bounds: Callable[[float], tuple[float, float]] | None = None) -> "Spaces":
         return cls(obs_layout.dim, action_layout.dim, group, obs_layout, action_layout,
                    representation(obs_layout, group), representation(action_layout, group),
-                   regular_representation(group))
+                   regular_representation(group), return_bounds)
 
 
 class Batch(NamedTuple):

@@ -55,10 +55,11 @@ def build_spaces(task: Any, spec: Spec) -> Spaces:
 
     A state-observation agent gets the trivial group: its state has no declared field layout.
     """
+    bounds = getattr(task, "return_bounds", None)
     if observation_kind(spec) == "state":
         layout = Layout.of([("state", "scalar", task.state_dim)])
-        return Spaces.build(layout, task.action_layout, load_group(TRIVIAL_GROUP))
-    return Spaces.build(task.obs_layout, task.action_layout, spec.group)
+        return Spaces.build(layout, task.action_layout, load_group(TRIVIAL_GROUP), bounds)
+    return Spaces.build(task.obs_layout, task.action_layout, spec.group, bounds)
 
 
 def build(spec: Spec) -> tuple[Any, Spaces, Agent]:

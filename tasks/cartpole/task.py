@@ -74,6 +74,10 @@ class CartpoleTask:
         self.config = config
         self.max_episode_steps = config.max_episode_steps
 
+    def return_bounds(self, gamma: float) -> tuple[float, float]:
+        """dm_control's cartpole rewards lie in [0, 1] at every step, and episodes only truncate."""
+        return 0.0, 1.0 / (1.0 - gamma)
+
     def make_env(self, seed: int, observation: str = "pomdp") -> control.Environment:
         """A dm_control Environment; its randomness is `env.task.random` (a RandomState)."""
         if observation not in ("pomdp", "state"):

@@ -71,6 +71,10 @@ class PegInHoleTask:
                     raise SymmetryError(f"peg_in_hole: {group.label(i)} does not permute the convex "
                                         f"{what} pieces of the {self.part_name}")
 
+    def return_bounds(self, gamma: float) -> tuple[float, float]:
+        """The only positive reward, 1, ends the episode; the force penalty may recur forever."""
+        return -self.config.force_penalty / (1.0 - gamma), 1.0
+
     def expert(self, seed: int) -> Callable[[dm_env.Environment], np.ndarray]:
         return ScriptedExpert(np.random.default_rng(seed), self.config.expert_style)
 
