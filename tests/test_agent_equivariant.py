@@ -35,13 +35,13 @@ def test_log_std_basis_ties_planar_pair_only_for_rotations():
     assert invariant_diagonal_basis(representation(ACT, flips), flips.generators).shape[0] == 3
 
 
-def _check_equivariant(name, rnn):
+def _check_equivariant(name, rnn, critic_layer_norm=False):
     jax.config.update("jax_enable_x64", True)
     try:
         group = load_group(name)
         spaces = Spaces.build(OBS, ACT, group)
         nets = build_networks(group_types(spaces), (24, 24), dict(
-            obs_embed=12, action_embed=12, rnn=rnn, rnn_hidden=24))
+            obs_embed=12, action_embed=12, rnn=rnn, rnn_hidden=24), critic_layer_norm)
         rng = np.random.default_rng(0)
         obs = jnp.asarray(rng.normal(size=(3, 5, 9)))
         prev = jnp.asarray(rng.uniform(-1, 1, size=(3, 5, 3)))
@@ -88,6 +88,11 @@ def test_every_equi_network_is_equivariant_lstm(name):
 @pytest.mark.parametrize("name", ["FxyR4", "R3"])
 def test_every_equi_network_is_equivariant_gru(name):
     _check_equivariant(name, "gru")
+
+
+@pytest.mark.parametrize("name", ["FxyR4", "R5"])
+def test_a_layer_normalised_equi_critic_stays_invariant(name):
+    _check_equivariant(name, "lstm", critic_layer_norm=True)
 
 
 def test_lstm_custom_gradient_matches_autodiff():

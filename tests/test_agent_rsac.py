@@ -3,11 +3,13 @@
 import jax
 import jax.numpy as jnp
 import numpy as np
+import pytest
 
 from symrl.agents import sac_losses as L
 from symrl.agents.rsac import RSACAuxConfig, RSACConfig, make_rsac
 from symrl.agents.squash import sample_and_log_prob
 from symrl.api import Batch, Spaces
+from symrl.errors import SpecError
 from symrl.groups import load_group
 from symrl.reps import Layout
 from fake_envs import CueMemory, episodes_to_batch, run_episode, scalar_spaces
@@ -97,3 +99,49 @@ def test_behaviour_cloning_pulls_the_actor_to_demonstrated_actions_only():
         state, metrics = cloning.update(state, demo)
         first = float(metrics["bc_loss"]) if first is None else first
     assert float(metrics["bc_loss"]) < first / 3.0, (first, metrics["bc_loss"])
+
+
+def _critic_loss_with_target_offset(offset, **options):
+    """The critic loss of one update whose target critic outputs about `offset` everywhere."""
+    agent = make_rsac(RSACConfig(**SMALL, **options), _peg_spaces_with_bounds())
+    state = agent.init(jax.random.PRNGKey(0))
+    target = jax.tree_util.tree_map(lambda x: x, state["target"])
+    for head in ("q/~/q1/~/equi_linear_2", "q/~/q2/~/equi_linear_2"):
+        target[head] = {**target[head], "b0": target[head]["b0"] + offset}
+    _, metrics = agent.update({**state, "target": target}, _peg_like_batch())
+    return float(metrics["critic_loss"])
+
+
+def _peg_spaces_with_bounds():
+    spaces = _peg_spaces()
+    return Spaces.build(spaces.obs_layout, spaces.action_layout, spaces.group,
+                        lambda gamma: (-1.0, 1.0))
+
+
+def test_td_clip_keeps_targets_inside_the_return_bounds():
+    # Q ≈ 0 initially, so the loss is about 2·mean y²: with y clipped to [-1, 1] it is at most 2
+    assert _critic_loss_with_target_offset(100.0, td_clip=True) <= 2.0 + 1e-3
+    assert _critic_loss_with_target_offset(100.0) > 1000.0
+
+
+def test_td_clip_needs_bounds_from_the_task():
+    with pytest.raises(SpecError, match="td_clip"):
+        make_rsac(RSACConfig(**SMALL, td_clip=True), _peg_spaces())
+
+
+def test_a_layer_normalised_critic_is_bounded_by_its_output_layer():
+    """LayerNorm makes each hidden layer's norm independent of the input's scale, so Q cannot
+    grow without bound as actions or observations move away from the data (RLPD's argument)."""
+    agent = make_rsac(RSACConfig(**SMALL, critic_layer_norm=True), _peg_spaces())
+    plain = make_rsac(RSACConfig(**SMALL), _peg_spaces())
+    batch = _peg_like_batch()
+    prev = jnp.concatenate([jnp.zeros_like(batch.actions[:, :1]), batch.actions], 1)
+
+    def q_range(learner, scale):
+        critic = learner.init(jax.random.PRNGKey(0))["critic"]
+        z, _ = learner.nets.critic_encode(critic, batch.obs, prev, None)
+        q1, _ = learner.nets.critic_q(critic, z[:, :-1], batch.obs[:, :-1], batch.actions * scale)
+        return float(jnp.abs(q1).max())
+
+    assert q_range(agent, 1e4) < 3 * q_range(agent, 1.0)
+    assert q_range(plain, 1e4) > 100 * q_range(plain, 1.0)
