@@ -2,16 +2,15 @@
 
 from __future__ import annotations
 
-from symrl import registry
 from symrl.api import Spaces
 from symrl.errors import SymmetryError, SymrlError
 from symrl.reps import is_homomorphism
-from symrl.spec import Spec
+from symrl.spec import Spec, build_task
 
 
 def check_spec(spec: Spec) -> list[str]:
     """Raise a SymrlError on the first problem; return the report lines otherwise."""
-    task = registry.get_task(spec.task.name).factory(spec.task.params)
+    task = build_task(spec)
     group = spec.group
     try:  # the task's own proof first: its message names the offending element
         task.check_symmetry(group)

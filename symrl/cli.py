@@ -79,19 +79,20 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_demos(args: argparse.Namespace) -> int:
-    from symrl import demos, registry
+    from symrl import demos
+    from symrl.spec import build_task
     spec = _load(args)
-    task = registry.get_task(spec.task.name).factory(spec.task.params)
+    task = build_task(spec)
     summary = demos.generate_demos(task, args.n, Path(args.out), seed=args.seed)
     print(summary)
     return 0
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    from symrl import registry
     from symrl.render import render_scene
+    from symrl.spec import build_task
     spec = _load(args)
-    task = registry.get_task(spec.task.name).factory(spec.task.params)
+    task = build_task(spec)
     print(render_scene(task, Path(args.out), seed=args.seed, width=args.width, height=args.height))
     return 0
 

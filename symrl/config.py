@@ -2,12 +2,14 @@
 
 Every config in symrl (train, eval, and each plugin's `params`) is a frozen dataclass whose type
 hints are the schema.  Numeric bounds live in field metadata: {"min": a, "max": b} (inclusive),
-{"gt": a, "lt": b} (exclusive).  Errors read `FILE: dotted.key: what was expected`.
+{"gt": a, "lt": b} (exclusive); {"why": text} says why the upper bound is there.  Every integer is at most
+MAX_INT and every float finite.  Errors read `FILE: dotted.key: what was expected`.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 import types
 import typing
@@ -16,6 +18,7 @@ from typing import Any, Literal
 from symrl.errors import SpecError
 from symrl.naming import closest
 
+MAX_INT = 2 ** 31 - 1        # counts, sizes and seeds: what the numeric libraries index with
 _FLOAT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
 
 
@@ -84,7 +87,7 @@ class _Builder:
                 try:
                     return self.value(option, value, key, meta)
                 except SpecError as exc:
-                    errors.append(str(exc))
+                    errors.append(exc)
             raise errors[0] if len(errors) == 1 else self.fail(
                 key, f"expected {' or '.join(_name(o) for o in options)}, got {_show(value)}")
         if origin is Literal:
@@ -123,6 +126,8 @@ class _Builder:
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise self.fail(key, f"expected a number, got {_show(value)}")
             value = float(value)
+            if not math.isfinite(value):
+                raise self.fail(key, f"expected a finite number, got {value}")
         elif hint is str:
             if not isinstance(value, str):
                 raise self.fail(key, f"expected a string, got {_show(value)}")
@@ -133,7 +138,10 @@ class _Builder:
                   ("gt", lambda v, b: v > b, ">"), ("lt", lambda v, b: v < b, "<")]
         for name, ok, sign in bounds:
             if name in meta and not ok(value, meta[name]):
-                raise self.fail(key, f"expected a value {sign} {meta[name]}, got {value}")
+                why = f" ({meta['why']})" if "why" in meta and name in ("max", "lt") else ""
+                raise self.fail(key, f"expected a value {sign} {meta[name]:,}, got {value:,}{why}")
+        if hint is int and abs(value) > MAX_INT:
+            raise self.fail(key, f"expected an integer of at most {MAX_INT} in size, got {value}")
         return value
 
 

@@ -33,7 +33,7 @@ from symrl.errors import DataError, SymrlError
 from symrl.groups import load_group
 from symrl.reps import Layout
 from symrl.runlog import RunLogger
-from symrl.spec import Spec
+from symrl.spec import Spec, build_task
 
 TRIVIAL_GROUP = "trivial"
 
@@ -63,7 +63,7 @@ def build_spaces(task: Any, spec: Spec) -> Spaces:
 
 
 def build(spec: Spec) -> tuple[Any, Spaces, Agent]:
-    task = registry.get_task(spec.task.name).factory(spec.task.params)
+    task = build_task(spec)
     spaces = build_spaces(task, spec)
     agent = registry.get_agent(spec.agent.name).factory(spec.agent.params, spaces)
     return task, spaces, agent

@@ -26,25 +26,34 @@ from symrl.profiles import PROFILES, Cap
 SECTIONS = ("task", "group", "agent", "train", "eval", "profile", "description")
 
 
+# Sanity caps: the paper's runs are 10^5 steps; 10^9 steps would take years on one machine.
+MAX_ENV_STEPS = 100_000_000
+_STEPS_WHY = "a cap: 1,000 times the paper's budget, months of updates on one machine"
+_DEMOS_WHY = "a cap: the paper uses 100-200 demonstrations"
+
+
 @dataclass(frozen=True)
 class TrainConfig:
     """The training protocol (paper defaults).  Demo steps do not count toward env_steps."""
 
     seed: int = field(default=0, metadata={"min": 0})
-    env_steps: int = field(default=100_000, metadata={"min": 1})
-    demos: int = field(default=100, metadata={"min": 0})
+    env_steps: int = field(default=100_000, metadata={"min": 1, "max": MAX_ENV_STEPS, "why": _STEPS_WHY})
+    demos: int = field(default=100, metadata={"min": 0, "max": 100_000, "why": _DEMOS_WHY})
     demo_dir: str | None = None
-    warmup_steps: int = field(default=0, metadata={"min": 0})
-    updates_per_step: float = field(default=1.0, metadata={"gt": 0.0})
-    eval_every: int = field(default=1000, metadata={"min": 1})
-    checkpoint_every: int = field(default=1000, metadata={"min": 1})
-    buffer_episodes: int = field(default=2000, metadata={"min": 1})
+    warmup_steps: int = field(default=0, metadata={"min": 0, "max": MAX_ENV_STEPS, "why": _STEPS_WHY})
+    updates_per_step: float = field(default=1.0, metadata={"gt": 0.0, "max": 1000.0})
+    eval_every: int = field(default=1000, metadata={"min": 1, "max": MAX_ENV_STEPS, "why": _STEPS_WHY})
+    checkpoint_every: int = field(default=1000, metadata={"min": 1, "max": MAX_ENV_STEPS,
+                                                          "why": _STEPS_WHY})
+    buffer_episodes: int = field(default=2000, metadata={"min": 1, "max": 100_000, "why": (
+        "the replay buffer is allocated whole: 100,000 episodes of 200 steps are about 1 GB")})
     explore_deterministic: bool = False
 
 
 @dataclass(frozen=True)
 class EvalConfig:
-    episodes: int = field(default=10, metadata={"min": 1})
+    episodes: int = field(default=10, metadata={"min": 1, "max": 10_000, "why": (
+        "10,000 episodes already measure a success rate to ±1 %")})
     seed_offset: int = field(default=10_000, metadata={"min": 1})
 
 
@@ -127,6 +136,9 @@ def spec_from_data(data: Any, source: str, overrides: Sequence[str] = (),
         raise SpecError(f"{source}: profile: unknown profile {profile_name!r}"
                         f"{closest(str(profile_name), PROFILES)} (expected one of {', '.join(PROFILES)})")
     data["profile"] = profile_name
+    if not isinstance(data.get("description", ""), str):
+        raise SpecError(f"{source}: description: expected a string, got "
+                        f"{type(data['description']).__name__} {data['description']!r}")
 
     parsed = [_parse_override(item) for item in overrides]
     probe = copy.deepcopy(data)
@@ -155,6 +167,19 @@ def spec_from_data(data: Any, source: str, overrides: Sequence[str] = (),
                 agent=PluginSection(agent_plugin.name, agent_params),
                 train=section("train", TrainConfig), eval=section("eval", EvalConfig),
                 profile=profile_name, description=str(data.get("description", "")))
+
+
+def build_task(spec: Spec) -> Any:
+    """The spec's task object.  A task checks what its config alone cannot (an outline that
+    crosses itself, a plate too small for the hole); its errors then get the file and the key."""
+    try:
+        return registry.get_task(spec.task.name).factory(spec.task.params)
+    except SpecError as exc:
+        message = str(exc)
+        if message.startswith(spec.source):
+            raise
+        where = "task." if message.startswith("params.") else "task: "
+        raise SpecError(f"{spec.source}: {where}{message}") from None
 
 
 def resolve_group(decl: Any, source: str) -> tuple[FiniteGroup, Any]:

@@ -17,6 +17,7 @@ Episodes never terminate; the time limit truncates them (discount 1), as in dm_c
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -76,7 +77,7 @@ class CartpoleTask:
 
     def return_bounds(self, gamma: float) -> tuple[float, float]:
         """dm_control's cartpole rewards lie in [0, 1] at every step, and episodes only truncate."""
-        return 0.0, 1.0 / (1.0 - gamma)
+        return 0.0, 1.0 / (1.0 - gamma) if gamma < 1.0 else math.inf
 
     def make_env(self, seed: int, observation: str = "pomdp") -> control.Environment:
         """A dm_control Environment; its randomness is `env.task.random` (a RandomState)."""

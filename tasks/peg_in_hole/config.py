@@ -30,7 +30,7 @@ class ShapeConfig:
     rotation_deg: float = field(default=45.0, metadata={"min": -360.0, "max": 360.0})
     radius: float = field(default=0.02, metadata={"gt": 0.0, "max": 0.1})
     segments: int = field(default=24, metadata={"min": 3, "max": 128})
-    vertices: tuple[tuple[float, float], ...] = ()
+    vertices: tuple[tuple[float | str, float | str], ...] = ()   # numbers or exact expressions
 
     def __post_init__(self) -> None:
         if self.kind == "outline" and len(self.vertices) < 3:

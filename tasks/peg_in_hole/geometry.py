@@ -2,7 +2,7 @@
 
 Outlines are kept as exact sympy coordinates (metres) so that `symmetry_violation` is a proof,
 not a tolerance test: regular polygons use cos/sin of rational multiples of pi, user outlines
-are parsed as exact rationals.  The float arrays handed to MuJoCo are evaluated from these
+are exact numbers or expressions (`symrl.exact`).  The float arrays handed to MuJoCo are evaluated from these
 same coordinates, so the proof is about the outline actually simulated.
 """
 
@@ -17,6 +17,7 @@ import numpy as np
 import sympy as sp
 
 from symrl.errors import SpecError
+from symrl.exact import ExpressionError, parse_exact
 from symrl.groups import is_zero
 
 ExactPoint = tuple[sp.Expr, sp.Expr]
@@ -56,9 +57,14 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
-def exact(value: float | int | str | sp.Expr) -> sp.Expr:
-    """A config number as the exact rational it was written as (0.02 → 1/50)."""
-    return value if isinstance(value, sp.Expr) else sp.Rational(str(value))
+def exact(value: float | int | str | sp.Expr, where: str = "params") -> sp.Expr:
+    """A config number as the exact number it was written as (0.02 → 1/50, "cos(2*pi/5)")."""
+    if isinstance(value, sp.Expr):
+        return value
+    try:
+        return parse_exact(value)
+    except ExpressionError as exc:
+        raise SpecError(f"{where}: {exc}") from None
 
 
 def regular_polygon(sides: int, inradius: float | sp.Expr, rotation_deg: float = 0.0) -> Outline:
@@ -84,7 +90,8 @@ def from_vertices(vertices: Sequence[Sequence[float]], where: str = "params.shap
     for i, v in enumerate(vertices):
         if len(v) != 2:
             raise SpecError(f"{where}[{i}]: expected a point [x, y], got {list(v)!r}")
-    points = [(exact(x), exact(y)) for x, y in vertices]
+    points = [(exact(x, f"{where}[{i}][0]"), exact(y, f"{where}[{i}][1]"))
+              for i, (x, y) in enumerate(vertices)]
     pts = np.array([[float(x), float(y)] for x, y in points])
     if float(np.sum(_cross(pts, np.roll(pts, -1, axis=0)))) < 0:   # clockwise → counter-clockwise
         points = points[::-1]

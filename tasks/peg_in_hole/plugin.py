@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Callable
 
 import dm_env
@@ -73,7 +74,7 @@ class PegInHoleTask:
 
     def return_bounds(self, gamma: float) -> tuple[float, float]:
         """The only positive reward, 1, ends the episode; the force penalty may recur forever."""
-        return -self.config.force_penalty / (1.0 - gamma), 1.0
+        return (-self.config.force_penalty / (1.0 - gamma) if gamma < 1.0 else -math.inf), 1.0
 
     def expert(self, seed: int) -> Callable[[dm_env.Environment], np.ndarray]:
         return ScriptedExpert(np.random.default_rng(seed), self.config.expert_style)
