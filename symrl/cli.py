@@ -39,6 +39,11 @@ def cmd_groups(args: argparse.Namespace) -> int:
     return 0
 
 
+def _readable(entry: sp.Expr) -> sp.Expr:
+    """Simplify only long entries: cos(π/512) is already readable and simplify is slow on it."""
+    return sp.simplify(entry) if sp.count_ops(entry) > 8 else entry
+
+
 def cmd_group_check(args: argparse.Namespace) -> int:
     from symrl.groups import load_group
     group = load_group(args.group)
@@ -49,7 +54,7 @@ def cmd_group_check(args: argparse.Namespace) -> int:
     print(f"source {group.source}")
     print("elements:")
     for i, element in enumerate(group.elements):
-        exact = sp.Matrix(element).applyfunc(sp.simplify).tolist()
+        exact = sp.Matrix(element).applyfunc(_readable).tolist()
         print(f"  {i:3d}  {group.label(i):55s} {exact}")
     return 0
 
