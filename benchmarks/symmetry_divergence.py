@@ -21,15 +21,15 @@ import numpy as np  # noqa: E402
 
 from symrl.groups import load_group  # noqa: E402
 from symrl.reps import representation  # noqa: E402
-from symrl.tasks.peg_in_hole import PART_GROUPS, PegInHoleConfig, make_task  # noqa: E402
+from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task  # noqa: E402
 from symrl.tasks.peg_in_hole.symmetry import transform_physics_state  # noqa: E402
 
-PARTS = ("square", "hexagon", "round")
+PARTS = {"square": "FxyR4", "hexagon": "FxyR6", "round": "FxyR4"}   # as in the committed figure
 
 
 def divergence(part: str, seed: int) -> tuple[dict[str, np.ndarray], np.ndarray]:
     task = make_task(PegInHoleConfig(part=part))
-    group = load_group(PART_GROUPS[part])
+    group = load_group(PARTS[part])
     rho_obs = representation(task.obs_layout, group)
     rho_act = representation(task.action_layout, group)
     env, policy = task.make_env(seed), task.expert(seed)
@@ -74,7 +74,7 @@ def main() -> None:
             ax.semilogy(err, lw=1, label=label.replace(" (", "\n("))
         ax.axhline(1e-3, color="k", ls=":", lw=1)
         ax.set_ylabel("max |Δ obs| (normalised)")
-        ax.set_title(f"{part}, group {PART_GROUPS[part]}: open-loop replay of g·actions from g·state")
+        ax.set_title(f"{part}, group {PARTS[part]}: open-loop replay of g·actions from g·state")
         twin = ax.twinx()
         twin.plot(force, color="0.6", lw=0.8)
         twin.set_ylabel("|f| (N), grey")

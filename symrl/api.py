@@ -29,6 +29,8 @@ class Task(Protocol):
     expert(seed): a privileged scripted policy for demonstrations, or None when the task has none;
       it is called as policy(env) -> action after each time step and may read the env's state.
     A task whose env has MuJoCo `physics` may also implement `PhysicsSymmetry`.
+    A task may also find its own largest symmetry group, `symmetry_group() -> FiniteGroup`
+      (proven), which `symrl check` and `symrl symmetries` report.
     A task may also declare `return_bounds(gamma) -> (lo, hi)`: bounds on every discounted return
       its rewards allow, which agents may use to keep TD targets in range (`td_clip`).
     """

@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+from typing import Any
+
+import sympy as sp
+
 from symrl.api import Spaces
+from symrl.groups import FiniteGroup, shipped_group_names
 from symrl.errors import SymmetryError, SymrlError
 from symrl.reps import is_homomorphism
 from symrl.spec import Spec, build_task
@@ -26,4 +31,27 @@ def check_spec(spec: Spec) -> list[str]:
             f"({', '.join(f'{f.name}:{f.kind}' for f in task.obs_layout.fields)}), "
             f"action {spaces.action_dim}-D",
             f"group {group.name}: order {group.order}, proven a symmetry of the task",
+            *_compared_with_largest(task, group),
             f"agent {spec.agent.name}, profile {spec.profile}, {spec.train.env_steps} env steps"]
+
+
+def largest_group_lines(task: Any) -> list[str]:
+    """What `symrl symmetries` prints: the task's largest symmetry group, by name when shipped,
+    with its generators otherwise."""
+    largest = task.symmetry_group()
+    lines = [f"largest symmetry group: {largest.name}, order {largest.order}, proven"]
+    if largest.name not in shipped_group_names():
+        lines += [f"  generator {largest.label(i)}: {sp.Matrix(largest.elements[i]).tolist()}"
+                  for i in largest.generators]
+    return lines
+
+
+def _compared_with_largest(task: Any, group: FiniteGroup) -> list[str]:
+    if not callable(getattr(task, "symmetry_group", None)):
+        return []
+    lines = largest_group_lines(task)
+    largest = task.symmetry_group()
+    if largest.order > group.order:
+        lines.append(f"group {group.name} is a proper subgroup of {largest.name} "
+                     f"(order {group.order} of {largest.order}): a larger group may learn faster")
+    return lines

@@ -59,6 +59,18 @@ def cmd_group_check(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_symmetries(args: argparse.Namespace) -> int:
+    from symrl.check import largest_group_lines
+    from symrl.spec import build_task
+    spec = _load(args)
+    task = build_task(spec)
+    if not callable(getattr(task, "symmetry_group", None)):
+        raise SymrlError(f"{spec.source}: task {spec.task.name!r} cannot find its own symmetries "
+                         "(it has no symmetry_group())")
+    print("\n".join(largest_group_lines(task)))
+    return 0
+
+
 def cmd_check(args: argparse.Namespace) -> int:
     from symrl.check import check_spec
     for line in check_spec(_load(args)):
@@ -150,7 +162,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "groups": cmd_groups, "check": cmd_check, "run": cmd_run, "demos": cmd_demos,
     "render": cmd_render, "eval": cmd_eval, "plot": cmd_plot, "table": cmd_table,
-    "replay": cmd_replay, "sweep": cmd_sweep,
+    "replay": cmd_replay, "sweep": cmd_sweep, "symmetries": cmd_symmetries,
 }
 
 
@@ -172,6 +184,10 @@ def build_parser() -> argparse.ArgumentParser:
     check = sub.add_parser("check", help="validate a spec and prove its group is a symmetry of the task",
                            description="Validate a whole spec; prove the group is a symmetry of the task.")
     _spec_args(check)
+    symmetries = sub.add_parser("symmetries", help="find and prove the largest symmetry group of a spec's task",
+                                description="Print the largest symmetry group the task can prove "
+                                            "(for a part: its outline's planar point group).")
+    _spec_args(symmetries)
     run = sub.add_parser("run", help="train: demos, phase 1, phase 2, evaluations (resumes)",
                          description="Run an experiment end to end into runs/<spec>/<agent>/seed<k>/; "
                                      "rerunning the same command resumes a killed run.")

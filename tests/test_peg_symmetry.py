@@ -15,17 +15,19 @@ import pytest
 from symrl.errors import SymmetryError
 from symrl.groups import load_group
 from symrl.reps import Layout, representation
-from symrl.tasks.peg_in_hole import PART_GROUPS, PegInHoleConfig, ShapeConfig, make_task
+from symrl.tasks.peg_in_hole import PegInHoleConfig, ShapeConfig, make_task
 from symrl.tasks.peg_in_hole import task as tsk
 from symrl.tasks.peg_in_hole.symmetry import transform_physics_state
+from symrl.testing import assert_task_symmetry
 
 CROSS = ((0.008, 0.024), (-0.008, 0.024), (-0.008, 0.008), (-0.024, 0.008), (-0.024, -0.008),
          (-0.008, -0.008), (-0.008, -0.024), (0.008, -0.024), (0.008, -0.008), (0.024, -0.008),
          (0.024, 0.008), (0.008, 0.008))
 RECTANGLE = ((0.03, 0.015), (-0.03, 0.015), (-0.03, -0.015), (0.03, -0.015))
 L_SHAPE = ((-0.01, -0.01), (0.03, -0.01), (0.03, 0.005), (0.005, 0.005), (0.005, 0.03), (-0.01, 0.03))
-PARTS = {name: (PegInHoleConfig(part=name), PART_GROUPS[name])
-         for name in ("triangle", "square", "pentagon", "hexagon", "round")}
+LARGEST = {"triangle": "FxR3", "square": "FxyR4", "pentagon": "FxR5", "hexagon": "FxyR6",
+           "round": "FxyR4"}   # the round's is D24; FxyR4 is the part of it floats keep exact
+PARTS = {name: (PegInHoleConfig(part=name), LARGEST[name]) for name in LARGEST}
 PARTS["cross"] = (PegInHoleConfig(part="custom", shape=ShapeConfig(kind="outline", vertices=CROSS)),
                   "FxyR4")
 PARTS["rectangle"] = (PegInHoleConfig(part="custom",
@@ -164,3 +166,70 @@ def test_one_step_equivariance_under_heavy_pressing(tasks, name):
             break
     assert peak > 50.0, f"the test should reach heavy contact, peak |f| = {peak:.1f} N"
     assert worst < TOL, f"{name}: one-step error {worst:.2e} under heavy pressing"
+
+
+@pytest.mark.parametrize("name,expected,order", [
+    ("triangle", "FxR3", 6), ("square", "FxyR4", 8), ("pentagon", "FxR5", 10),
+    ("hexagon", "FxyR6", 12), ("round", "symmetries", 48), ("cross", "FxyR4", 8),
+    ("rectangle", "Fxy", 4)])
+def test_the_largest_symmetry_group_of_each_part_is_found(tasks, name, expected, order):
+    group = tasks[name].symmetry_group()
+    assert (group.name, group.order) == (expected, order)
+    tasks[name].check_symmetry(group)
+
+
+def test_an_l_shape_has_only_its_diagonal_mirror():
+    task = make_task(PegInHoleConfig(part="custom", shape=ShapeConfig(kind="outline", vertices=L_SHAPE)))
+    group = task.symmetry_group()
+    assert group.order == 2
+    np.testing.assert_array_equal(group.matrices[group.generators[0]], [[0, 1], [1, 0]])
+
+
+def test_the_star_spec_is_exactly_symmetric_under_fxr5_only(capsys):
+    from symrl.cli import main
+    assert main(["check", "star_FxR5"]) == 0
+    out = capsys.readouterr().out
+    assert "group FxR5: order 10, proven" in out and "largest symmetry group: FxR5, order 10" in out
+    assert main(["check", "star_FxR5", "--set", "group=FyR5"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "star_FxR5.yaml" in err and "not a symmetry" in err
+    assert main(["symmetries", "star_FxR5"]) == 0
+    assert capsys.readouterr().out.startswith("largest symmetry group: FxR5, order 10")
+
+
+def test_a_symmetric_shape_is_its_piece_expanded_by_the_group():
+    star = ShapeConfig(kind="symmetric", group="R4", vertices=((0.02, 0.0), ("0.01", "0.01")))
+    outline = make_task(PegInHoleConfig(part="custom", shape=star)).geometry.peg
+    np.testing.assert_allclose(outline.points, [[-0.01, -0.01], [0, -0.02], [0.01, -0.01], [0.02, 0],
+                                                [0.01, 0.01], [0, 0.02], [-0.01, 0.01], [-0.02, 0]])
+
+
+@pytest.mark.parametrize("shape,message", [
+    ({"kind": "symmetric", "vertices": [[0.02, 0]]}, "needs a group"),
+    ({"kind": "symmetric", "group": "Nope", "vertices": [[0.02, 0]]}, "task.params.shape.group"),
+    ({"kind": "symmetric", "group": "R4", "vertices": [["0.02*x", 0]]}, "vertices[0][0]"),
+    ({"kind": "outline", "group": "R4", "vertices": [[0.02, 0], [0, 0.02], [-0.02, 0]]}, "shape.group"),
+])
+def test_a_bad_symmetric_shape_is_one_line(tmp_path, capsys, shape, message):
+    import yaml
+    from symrl.cli import main
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump({"task": {"name": "peg_in_hole", "params": {"part": "custom", "shape": shape}},
+                                    "group": "trivial", "agent": {"name": "rsac"}}))
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and str(path) in err and message in err
+
+
+@pytest.mark.parametrize("part", ["square", "cross"])
+def test_signed_permutation_symmetries_commute_with_the_simulator_to_rounding(part):
+    """Pressing into the plate beside the hole, then sliding over it and into the hole (up to
+    about 1,800 N): one step from g·s equals g·(one step from s) to 1e-9 for every quarter turn
+    and mirror.  The round peg does not, above 50 N (benchmarks/results/symmetry_one_step.md)."""
+    config = PARTS[part][0]
+    task = make_task(config)
+    press = iter([np.array([0.6, 0.3, -1.0])] * 25 + [np.array([-0.5, -0.2, -1.0])] * 25
+                 + [np.array([0.0, 0.0, -1.0])] * 50)
+    worst = assert_task_symmetry(task, "FxyR4", steps=100, every=3, policy=lambda env: next(press),
+                                 atol=1e-9)
+    assert worst <= 1e-9

@@ -22,22 +22,33 @@ class ShapeConfig:
     kind polygon: regular `sides`-gon of inradius `inradius`, a vertex at `rotation_deg`.
     kind circle: regular `segments`-gon inscribed in the circle of `radius`, a vertex at 0°.
     kind outline: the polygon `vertices` [[x, y], ...], star-shaped about the origin.
+    kind symmetric: `vertices` are one piece of the outline; the outline is that piece's orbit
+      under `group` (a group name or file, as in a spec's `group:`), ordered by angle.  Points
+      may be numbers or exact expressions ("0.024*cos(2*pi/5)"), so the outline is exactly
+      symmetric.
     """
 
-    kind: Literal["polygon", "circle", "outline"] = "polygon"
+    kind: Literal["polygon", "circle", "outline", "symmetric"] = "polygon"
     sides: int = field(default=4, metadata={"min": 3, "max": 64})
     inradius: float = field(default=0.02, metadata={"gt": 0.0, "max": 0.1})
     rotation_deg: float = field(default=45.0, metadata={"min": -360.0, "max": 360.0})
     radius: float = field(default=0.02, metadata={"gt": 0.0, "max": 0.1})
     segments: int = field(default=24, metadata={"min": 3, "max": 128})
     vertices: tuple[tuple[float | str, float | str], ...] = ()   # numbers or exact expressions
+    group: str | None = None
 
     def __post_init__(self) -> None:
         if self.kind == "outline" and len(self.vertices) < 3:
             raise SpecError(f"params.shape.vertices: kind 'outline' needs at least 3 points "
                             f"[x, y], got {len(self.vertices)}")
-        if self.kind != "outline" and self.vertices:
-            raise SpecError(f"params.shape.vertices: only used with kind 'outline' (kind is "
+        if self.kind == "symmetric" and (not self.vertices or not self.group):
+            raise SpecError("params.shape: kind 'symmetric' needs a group and the vertices of one "
+                            "piece of the outline")
+        if self.kind not in ("outline", "symmetric") and self.vertices:
+            raise SpecError(f"params.shape.vertices: only used with kind 'outline' or 'symmetric' "
+                            f"(kind is {self.kind!r})")
+        if self.kind != "symmetric" and self.group is not None:
+            raise SpecError(f"params.shape.group: only used with kind 'symmetric' (kind is "
                             f"{self.kind!r})")
 
 
@@ -50,9 +61,6 @@ PARTS: dict[str, ShapeConfig] = {
     "round": ShapeConfig(kind="circle", radius=0.02, segments=24),
 }
 
-# The largest exact symmetry group of each shipped part, as a group name.
-PART_GROUPS: dict[str, str] = {"triangle": "FxR3", "square": "FxyR4", "pentagon": "FxR5",
-                               "hexagon": "FxyR6", "round": "FxyR4"}
 
 
 @dataclass(frozen=True)

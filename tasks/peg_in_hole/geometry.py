@@ -18,7 +18,8 @@ import sympy as sp
 
 from symrl.errors import SpecError
 from symrl.exact import ExpressionError, parse_exact
-from symrl.groups import is_zero
+from symrl.groups import FiniteGroup, group_from_generators, is_zero, load_group, \
+    shipped_group_names
 
 ExactPoint = tuple[sp.Expr, sp.Expr]
 _FLOAT_MATCH_TOL = 1e-9      # candidate matching before the exact test
@@ -27,14 +28,22 @@ PLATE_MAX_WEDGE_DEG = 30.0   # outer plate boundary: one point on the circle at 
 
 @dataclass(frozen=True, eq=False)
 class Outline:
-    """A simple polygon, counter-clockwise, strictly star-shaped about the origin (exact)."""
+    """A simple polygon, counter-clockwise, strictly star-shaped about the origin (exact).
+
+    float_points: the simulated floats when they were made bit-exactly symmetric (`snap`);
+    otherwise each exact vertex is rounded on its own.
+    """
 
     vertices: tuple[ExactPoint, ...]
+    float_points: np.ndarray | None = None
 
     @cached_property
     def points(self) -> np.ndarray:
         """(n, 2) float64 vertices, as simulated."""
-        return np.array([[float(x), float(y)] for x, y in self.vertices], dtype=np.float64)
+        if self.float_points is not None:
+            return self.float_points
+        return np.array([[float(sp.N(x, 30)), float(sp.N(y, 30))] for x, y in self.vertices],
+                        dtype=np.float64)
 
     @cached_property
     def is_convex(self) -> bool:
@@ -83,15 +92,51 @@ def circle(radius: float, segments: int) -> Outline:
     return regular_polygon(segments, exact(radius) * sp.cos(sp.pi / segments), 0)
 
 
-def from_vertices(vertices: Sequence[Sequence[float]], where: str = "params.shape.vertices") -> Outline:
-    """Parse a user outline exactly and validate it (≥ 3 points, simple, star-shaped)."""
-    if len(vertices) < 3:
-        raise SpecError(f"{where}: expected at least 3 points [x, y], got {len(vertices)}")
+def exact_points(vertices: Sequence[Sequence[float | str]], where: str) -> list[ExactPoint]:
     for i, v in enumerate(vertices):
         if len(v) != 2:
             raise SpecError(f"{where}[{i}]: expected a point [x, y], got {list(v)!r}")
-    points = [(exact(x, f"{where}[{i}][0]"), exact(y, f"{where}[{i}][1]"))
-              for i, (x, y) in enumerate(vertices)]
+    return [(exact(x, f"{where}[{i}][0]"), exact(y, f"{where}[{i}][1]"))
+            for i, (x, y) in enumerate(vertices)]
+
+
+def from_symmetric(piece: Sequence[Sequence[float | str]], group: FiniteGroup,
+                   where: str = "params.shape.vertices") -> Outline:
+    """The outline whose vertices are the orbit of `piece` under `group`, ordered by angle.
+
+    Images that coincide (a vertex on a mirror line) are merged only when exactly equal.  A
+    strictly star-shaped outline meets every ray once, so ordering by angle is its cycle.
+    """
+    if group.dim != 2:
+        raise SpecError(f"params.shape.group: {group.name} acts on {group.dim}-D space; expected "
+                        "a planar (2-D) group")
+    orbit: list[ExactPoint] = []
+    floats: list[np.ndarray] = []
+    for x, y in exact_points(piece, where):
+        for g in group.elements:
+            image = (sp.expand(g[0, 0] * x + g[0, 1] * y), sp.expand(g[1, 0] * x + g[1, 1] * y))
+            f = np.array([float(image[0]), float(image[1])])
+            close = [i for i, q in enumerate(floats) if np.linalg.norm(q - f) < _FLOAT_MATCH_TOL]
+            if any(is_zero(image[0] - orbit[i][0]) and is_zero(image[1] - orbit[i][1]) for i in close):
+                continue
+            if close:
+                raise SpecError(f"{where}: two vertices of the expanded outline are closer than "
+                                f"{_FLOAT_MATCH_TOL} m but not equal, near {f.tolist()}")
+            orbit.append(image)
+            floats.append(f)
+    order = np.argsort([math.atan2(f[1], f[0]) for f in floats], kind="stable")
+    return from_vertices_exact([orbit[i] for i in order], where)
+
+
+def from_vertices(vertices: Sequence[Sequence[float | str]], where: str = "params.shape.vertices") -> Outline:
+    """Parse a user outline exactly and validate it (≥ 3 points, simple, star-shaped)."""
+    if len(vertices) < 3:
+        raise SpecError(f"{where}: expected at least 3 points [x, y], got {len(vertices)}")
+    return from_vertices_exact(exact_points(vertices, where), where)
+
+
+def from_vertices_exact(points: list[ExactPoint], where: str) -> Outline:
+    """Orient exact points counter-clockwise and validate the outline."""
     pts = np.array([[float(x), float(y)] for x, y in points])
     if float(np.sum(_cross(pts, np.roll(pts, -1, axis=0)))) < 0:   # clockwise → counter-clockwise
         points = points[::-1]
@@ -133,8 +178,10 @@ def _segments_intersect(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarr
 def offset(outline: Outline, clearance: float) -> Outline:
     """Move every edge outward by `clearance` along its normal (exact miter construction).
 
-    The construction uses only lengths and angles, so it commutes with every orthogonal map:
-    a symmetry of the peg is a symmetry of its hole.
+    The construction uses only lengths and angles, and the miter at a vertex is symmetric in its
+    two edges, so it commutes with every orthogonal map, reflections included: a symmetry of the
+    peg is exactly a symmetry of its hole, and the peg's exact proof covers both.  The exact
+    coordinates are left unsimplified (simplifying nested radicals took minutes for a star).
     """
     c = exact(clearance)
     v = outline.vertices
@@ -148,14 +195,15 @@ def offset(outline: Outline, clearance: float) -> Outline:
     for i in range(n):
         (ax, ay), (bx, by) = normals[i - 1], normals[i]
         scale = c / (1 + ax * bx + ay * by)
-        out.append((sp.radsimp(v[i][0] + scale * (ax + bx)), sp.radsimp(v[i][1] + scale * (ay + by))))
+        out.append((v[i][0] + scale * (ax + bx), v[i][1] + scale * (ay + by)))
     result = Outline(tuple(out))
     validate(result, "params.clearance_m")
     return result
 
 
-def symmetry_violation(outline: Outline, g: sp.Matrix) -> ExactPoint | None:
+def symmetry_violation(outline: Outline, g: sp.Matrix, exact: bool = True) -> ExactPoint | None:
     """None when g maps the outline exactly onto itself, else the first vertex it maps off.
+    exact=False: to 1e-9 in floats only (for outlines symmetric by construction).
 
     The image of a polygon is the polygon of the image vertices in the same cyclic order
     (reversed for a reflection), so g is a symmetry iff that cycle is a rotation of the original.
@@ -174,11 +222,66 @@ def symmetry_violation(outline: Outline, g: sp.Matrix) -> ExactPoint | None:
         j = (j0 + step * i) % n
         if np.linalg.norm(images[i] - pts[j]) > _FLOAT_MATCH_TOL:
             return v[i]
+        if not exact:
+            continue
         gx = g[0, 0] * v[i][0] + g[0, 1] * v[i][1]
         gy = g[1, 0] * v[i][0] + g[1, 1] * v[i][1]
         if not (is_zero(gx - v[j][0]) and is_zero(gy - v[j][1])):
             return v[i]
     return None
+
+
+SIGNED_PERMUTATIONS = tuple(np.array(m, dtype=np.float64) for m in (
+    [[1, 0], [0, 1]], [[0, -1], [1, 0]], [[-1, 0], [0, -1]], [[0, 1], [-1, 0]],
+    [[1, 0], [0, -1]], [[-1, 0], [0, 1]], [[0, 1], [1, 0]], [[0, -1], [-1, 0]]))
+
+
+def signed_permutation_symmetries(outline: Outline) -> list[np.ndarray]:
+    """The elements of D4 (the signed permutation matrices) that map the outline exactly onto
+    itself: the symmetries floating point can respect bit for bit."""
+    return [m for m in SIGNED_PERMUTATIONS
+            if symmetry_violation(outline, sp.Matrix(m.astype(int))) is None]
+
+
+def snap(items: Sequence[np.ndarray], elements: Sequence[np.ndarray], tol: float = 1e-9
+         ) -> list[np.ndarray]:
+    """Point sets (vertices, pieces) made bit-exact images of each other under `elements`.
+
+    Each item that is, to `tol`, the image h·q of an earlier item q is replaced by h·q computed
+    in floats; signed permutations move floats exactly, so the result maps onto itself bit for
+    bit.  Replaced values differ from the originals by rounding only.
+    """
+    out: list[np.ndarray] = []
+    for item in items:
+        for earlier in out:
+            image = next((earlier @ h.T for h in elements
+                          if _same_set(earlier @ h.T, item, tol)), None)
+            if image is not None:
+                item = image
+                break
+        else:
+            item = _self_snapped(item, elements, tol)
+        out.append(item)
+    return out
+
+
+def _self_snapped(item: np.ndarray, elements: Sequence[np.ndarray], tol: float) -> np.ndarray:
+    """An item that no earlier one maps to.  A point that some h fixes (on a mirror line) is
+    projected onto that line as (p + h·p)/2, which h then fixes bit for bit (IEEE addition
+    commutes and negates exactly); a piece is snapped point by point."""
+    if len(item) > 1:
+        return np.concatenate(snap([p[None] for p in item], elements, tol))
+    for h in elements:
+        image = item @ h.T
+        if np.max(np.abs(image - item)) < tol:
+            item = (item + image) / 2
+    return item
+
+
+def snapped(outline: Outline, elements: Sequence[np.ndarray]) -> Outline:
+    """The outline with float vertices that `elements` permute bit for bit."""
+    points = np.concatenate(snap([p[None] for p in outline.points], elements))
+    return Outline(outline.vertices, float_points=points)
 
 
 def peg_pieces(outline: Outline) -> list[np.ndarray]:
@@ -230,3 +333,60 @@ def _same_set(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
         return False
     d = np.linalg.norm(a[:, None, :] - b[None, :, :], axis=2)
     return bool(np.all(d.min(axis=1) < tol) and np.all(d.min(axis=0) < tol))
+
+
+def largest_symmetry_group(outline: Outline) -> FiniteGroup:
+    """The largest planar point group that maps the outline onto itself, proven exactly.
+
+    Every symmetry fixes the origin's star-shaped cycle of vertices and permutes the vertices,
+    so it maps v_0 to some v_j: a rotation by angle(v_j) − angle(v_0), or the reflection whose
+    axis bisects v_0 and v_j.  Each candidate is tried in floats, the survivors' rotation of
+    smallest angle and one reflection become the generators, written exactly from v_0 and v_j
+    (no trigonometry), and the group they generate is proven a symmetry generator by generator.
+    """
+    v, pts = outline.vertices, outline.points
+    rotations, reflections = [], []
+    for j in range(len(v)):
+        for mirror in (False, True):
+            g = _exact_map(v[0], v[j], mirror)
+            if g is not None and symmetry_violation(outline, g, exact=False) is None:
+                (reflections if mirror else rotations).append((j, g))
+    angle = lambda j: (math.atan2(pts[j][1], pts[j][0]) - math.atan2(pts[0][1], pts[0][0])) % (2 * math.pi)
+    smallest = min((r for r in rotations if r[0] != 0), key=lambda r: angle(r[0]), default=None)
+    generators = [g for _, g in ([smallest] if smallest else []) + reflections[:1]]
+    if not generators:
+        return load_group("trivial")
+    for g in generators:
+        bad = symmetry_violation(outline, g)
+        if bad is not None:     # floats matched to 1e-9 but the exact test did not
+            raise SpecError(f"params.shape: vertex ({float(bad[0]):.6g}, {float(bad[1]):.6g}) is "
+                            "within 1e-9 m of a symmetric position but not exactly on it")
+    found = group_from_generators("symmetries", [sp.ImmutableMatrix(g) for g in generators],
+                                  source="the part's outline")
+    return named_like_shipped(found)
+
+
+def _exact_map(a: ExactPoint, b: ExactPoint, mirror: bool) -> sp.Matrix | None:
+    """The rotation (or the reflection) taking a to b exactly, when |a| = |b|: from the complex
+    quotient b/a (or b·ā for the reflection), divided by |a|²."""
+    r2 = a[0] ** 2 + a[1] ** 2
+    if abs(float(b[0] ** 2 + b[1] ** 2 - r2)) > 1e-15 or not is_zero(b[0] ** 2 + b[1] ** 2 - r2):
+        return None
+    ax, ay = a
+    if mirror:    # b = F a with F = [[c, s], [s, -c]]: c + i s = b / conj(a) = b·a / |a|²
+        c, s = (b[0] * ax - b[1] * ay) / r2, (b[0] * ay + b[1] * ax) / r2
+        return sp.Matrix([[sp.expand(c), sp.expand(s)], [sp.expand(s), sp.expand(-c)]])
+    c, s = (b[0] * ax + b[1] * ay) / r2, (b[1] * ax - b[0] * ay) / r2
+    return sp.Matrix([[sp.expand(c), sp.expand(-s)], [sp.expand(s), sp.expand(c)]])
+
+
+def named_like_shipped(group: FiniteGroup) -> FiniteGroup:
+    """The shipped group with exactly these elements (compared as proven matrices), when one
+    exists: 'FxyR4' reads better than generators."""
+    keys = lambda g: sorted(np.round(g.matrices, 9).reshape(len(g.matrices), -1).tolist())
+    mine = keys(group)
+    for name in shipped_group_names():
+        candidate = load_group(name)
+        if candidate.order == group.order and candidate.dim == group.dim and keys(candidate) == mine:
+            return candidate
+    return group

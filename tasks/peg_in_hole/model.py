@@ -22,6 +22,8 @@ import numpy as np
 import sympy as sp
 from dm_control import mjcf
 
+from symrl.errors import GroupError, SpecError
+from symrl.groups import FiniteGroup, load_group
 from symrl.tasks.peg_in_hole import geometry
 from symrl.tasks.peg_in_hole.config import PegInHoleConfig
 
@@ -56,7 +58,12 @@ class Geometry:
 
 
 def build_geometry(config: PegInHoleConfig) -> Geometry:
-    """Peg outline from the config, hole = peg offset by the clearance at the faces."""
+    """Peg outline from the config, hole = peg offset by the clearance at the faces.
+
+    The floats handed to MuJoCo are made bit-exactly symmetric under the outline's signed
+    permutation symmetries (axis and diagonal reflections, quarter turns), so those elements
+    commute with the simulator to rounding, not to the vertices' own rounding errors.
+    """
     s = config.shape_config
     c = geometry.exact(config.clearance_m)
     if s.kind in ("polygon", "circle"):
@@ -67,11 +74,24 @@ def build_geometry(config: PegInHoleConfig) -> Geometry:
                     else geometry.exact(s.radius) * sp.cos(sp.pi / sides))
         peg = geometry.regular_polygon(sides, inradius, rot)
         hole = geometry.regular_polygon(sides, inradius + c, rot)
+    elif s.kind == "symmetric":
+        peg = geometry.from_symmetric(s.vertices, _shape_group(s.group))
+        hole = geometry.offset(peg, c)
     else:
         peg = geometry.from_vertices(s.vertices)
         hole = geometry.offset(peg, c)
-    return Geometry(peg, hole, tuple(geometry.peg_pieces(peg)),
-                    tuple(geometry.plate_pieces(hole, config.plate_radius_m)))
+    exact_in_floats = geometry.signed_permutation_symmetries(peg)
+    peg, hole = geometry.snapped(peg, exact_in_floats), geometry.snapped(hole, exact_in_floats)
+    plate = geometry.plate_pieces(hole, config.plate_radius_m)
+    return Geometry(peg, hole, tuple(geometry.snap(geometry.peg_pieces(peg), exact_in_floats)),
+                    tuple(geometry.snap(plate, exact_in_floats)))
+
+
+def _shape_group(name: str) -> FiniteGroup:
+    try:
+        return load_group(name)
+    except GroupError as exc:
+        raise SpecError(f"params.shape.group: {exc}") from None
 
 
 def _prism(points: np.ndarray, z0: float, z1: float) -> list[float]:

@@ -33,6 +33,7 @@ class PegInHoleTask:
         self.geometry = mdl.build_geometry(config)
         self.mjcf_model = mdl.build_mjcf(config, self.geometry)
         self.part_name = config.part if config.part != "custom" else f"custom {config.shape.kind}"
+        self._symmetries: FiniteGroup | None = None
 
     def make_env(self, seed: int, observation: str = "pomdp") -> tsk.PegInHoleEnv:
         """A seeded dm_env; observation 'pomdp' (9-D F/T + tip) or 'state' (9-D peg pose)."""
@@ -45,21 +46,23 @@ class PegInHoleTask:
         return tsk.PegInHoleEnv(physics, task, self.config.max_episode_steps, self.config.n_substeps)
 
     def check_symmetry(self, group: FiniteGroup) -> None:
-        """Prove exactly that every element maps the peg and hole outlines onto themselves.
+        """Prove exactly that every element maps the peg outline onto itself.
 
         Checking the generators proves it for the whole group; on failure every element is
-        scanned so the message names the first element that is not a symmetry.  The convex
-        pieces (peg and plate) are checked to be permuted as well (floats, by construction).
+        scanned so the message names the first element that is not a symmetry.  The hole is
+        built from the peg by a construction that commutes with every orthogonal map
+        (`geometry.offset`), so the peg's proof is the hole's; the hole and the convex pieces
+        (peg and plate) are checked in floats as well.
         """
         if group.dim != 2:
             raise SymmetryError(f"peg_in_hole: group {group.name} acts on {group.dim}-D space; "
                                 f"expected a planar (2-D) group acting on the hole plane")
         outlines = (("peg", self.geometry.peg), ("hole", self.geometry.hole))
-        proven = all(geometry.symmetry_violation(o, group.elements[i]) is None
-                     for _, o in outlines for i in group.generators)
+        proven = all(geometry.symmetry_violation(o, group.elements[i], exact=what == "peg") is None
+                     for what, o in outlines for i in group.generators)
         for i in ([] if proven else range(group.order)):
             for what, outline in outlines:
-                bad = geometry.symmetry_violation(outline, group.elements[i])
+                bad = geometry.symmetry_violation(outline, group.elements[i], exact=what == "peg")
                 if bad is not None:
                     raise SymmetryError(
                         f"peg_in_hole: group {group.name} is not a symmetry of the {self.part_name} "
@@ -71,6 +74,12 @@ class PegInHoleTask:
                 if not geometry.pieces_permuted(pieces, g):
                     raise SymmetryError(f"peg_in_hole: {group.label(i)} does not permute the convex "
                                         f"{what} pieces of the {self.part_name}")
+
+    def symmetry_group(self) -> FiniteGroup:
+        """The largest planar point group of the part, proven (`geometry.largest_symmetry_group`)."""
+        if self._symmetries is None:
+            self._symmetries = geometry.largest_symmetry_group(self.geometry.peg)
+        return self._symmetries
 
     def return_bounds(self, gamma: float) -> tuple[float, float]:
         """The only positive reward, 1, ends the episode; the force penalty may recur forever."""

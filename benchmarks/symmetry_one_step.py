@@ -1,0 +1,95 @@
+"""One-step symmetry error of the peg simulator, by contact force and shape (a table).
+
+Along a pressing-and-sliding trajectory (press beside the hole, slide across it, push in), every
+state s is moved by each group element g, stepped once with ρ_act(g)·a, and compared with
+ρ_obs(g)·step(s, a).  The worst error over the elements is binned by the force |f| at the
+original next step.  Signed permutation elements (quarter turns, axis and diagonal mirrors) can
+be exact in floating point; rotations by 60°, 72° or 120° cannot.
+
+    python benchmarks/symmetry_one_step.py [--parts square,round] \
+        [--out benchmarks/results/symmetry_one_step.md]
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import platform
+
+import mujoco
+import numpy as np
+
+from symrl.reps import representation
+from symrl.runner import flat_obs
+from symrl.spec import build_task, load_spec
+
+SPECS = {"square": "square_FxyR4", "cross": "cross_FxyR4", "round": "round_FxyR4",
+         "triangle": "triangle_R3", "pentagon": "pentagon_R5", "hexagon": "hexagon_R6",
+         "star": "star_FxR5"}
+BINS = ((0.0, 50.0), (50.0, 200.0), (200.0, np.inf))
+FORCE_SCALE_N = 50.0     # the observation's force unit (tasks/peg_in_hole/task.py)
+
+
+def trajectories() -> list[list[np.ndarray]]:
+    """Three open-loop pushes: gentle (below 50 N), pressing, and jamming."""
+    gentle = [np.array([0.5, 0.2, -0.3])] * 20 + [np.array([-0.4, -0.1, -0.2])] * 20
+    press = [np.array([0.6, 0.3, -1.0])] * 25 + [np.array([-0.5, -0.2, -1.0])] * 25
+    jam = press + [np.array([0.0, 0.0, -1.0])] * 40
+    return [gentle, press, jam]
+
+
+def errors_by_force(spec_name: str, seed: int = 0) -> dict[tuple[float, float], tuple[float, int]]:
+    spec = load_spec(spec_name)
+    task, group = build_task(spec), spec.group
+    rho_obs = representation(task.obs_layout, group)
+    rho_act = representation(task.action_layout, group)
+    kind = mujoco.mjtState.mjSTATE_INTEGRATION
+    env, probe = task.make_env(seed), task.make_env(seed + 1)
+    worst = {b: (0.0, 0) for b in BINS}
+    for actions in trajectories():
+        ts = env.reset()
+        for action in actions:
+            if ts.last():
+                break
+            m, d = env.physics.model.ptr, env.physics.data.ptr
+            state = np.empty(mujoco.mj_stateSize(m, kind))
+            mujoco.mj_getState(m, d, state, kind)
+            ts = env.step(action)
+            nxt = flat_obs(ts.observation).astype(np.float64)
+            force = np.linalg.norm(nxt[3:6]) * FORCE_SCALE_N
+            err = 0.0
+            for i in range(1, group.order):
+                probe.reset()
+                mujoco.mj_setState(probe.physics.model.ptr, probe.physics.data.ptr, state, kind)
+                task.transform_physics_state(probe.physics, group.matrices[i])
+                moved = flat_obs(probe.step(rho_act[i] @ action).observation).astype(np.float64)
+                err = max(err, float(np.max(np.abs(moved - rho_obs[i] @ nxt))))
+            b = next(b for b in BINS if b[0] <= force < b[1])
+            worst[b] = (max(worst[b][0], err), worst[b][1] + 1)
+    return worst
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--parts", default=",".join(SPECS))
+    p.add_argument("--out", default="benchmarks/results/symmetry_one_step.md")
+    args = p.parse_args()
+    header = " | ".join(f"{lo:.0f}–{hi:.0f} N" if np.isfinite(hi) else f"≥ {lo:.0f} N" for lo, hi in BINS)
+    lines = ["# One-step symmetry error by contact force", "",
+             f"Measured {datetime.date.today()} on {platform.machine()} ({platform.processor() or 'cpu'}), "
+             "with `python benchmarks/symmetry_one_step.py`. Worst max |Δobs| (normalised units) "
+             "over the group's elements; in brackets, how many states fell in the bin. `–`: none.",
+             "", f"| part | group | {header} |", "|---|---|" + "---:|" * len(BINS)]
+    for part in args.parts.split(","):
+        spec = SPECS[part]
+        worst = errors_by_force(spec)
+        cells = " | ".join(f"{e:.1e} ({n})" if n else "–" for e, n in worst.values())
+        lines.append(f"| {part} | {load_spec(spec).group.name} | {cells} |")
+        print(lines[-1], flush=True)
+    with open(args.out, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print(args.out)
+
+
+if __name__ == "__main__":
+    main()
