@@ -34,6 +34,7 @@ from symrl.groups import load_group
 from symrl.reps import Layout
 from symrl.runlog import RunLogger
 from symrl.spec import Spec, build_task
+from symrl.timing import Stopwatch
 
 TRIVIAL_GROUP = "trivial"
 
@@ -97,19 +98,24 @@ class Rollout:
 
 def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], np.ndarray],
             reset: Callable[[], None] = lambda: None,
-            observe: Callable[[dm_env.Environment], None] = lambda env: None) -> Rollout:
+            observe: Callable[[dm_env.Environment], None] = lambda env: None,
+            watch: Stopwatch | None = None) -> Rollout:
     """One episode.  A diverging simulation (PhysicsError, a non-finite observation, or the env's
     own `diverged` flag) ends the episode and drops the broken step: it is reported, never raised,
-    and never stored as a terminal transition.  `observe(env)` sees every state (e.g. to render)."""
+    and never stored as a terminal transition.  `observe(env)` sees every state (e.g. to render);
+    `watch` times the policy ("acting") and the environment ("simulation")."""
+    watch = watch or Stopwatch()
     ts = env.reset()
     reset()
     observe(env)
     obs, actions, rewards, discounts = [flat_obs(ts.observation)], [], [], []
     diverged = False
     while not ts.last():
-        action = np.asarray(policy(obs[-1], actions[-1] if actions else None), np.float32)
+        with watch("acting"):
+            action = np.asarray(policy(obs[-1], actions[-1] if actions else None), np.float32)
         try:
-            ts = env.step(action)
+            with watch("simulation"):
+                ts = env.step(action)
             next_obs = flat_obs(ts.observation)
         except PhysicsError:
             diverged = True
@@ -156,6 +162,7 @@ class Counters:
     next_eval: int = 0
     next_checkpoint: int = 0
     history: list = field(default_factory=list)
+    time_split: dict = field(default_factory=dict)     # wall seconds per part (symrl.timing)
 
 
 class Runner:
@@ -188,6 +195,10 @@ class Runner:
         self.state: Any = None
         self.last_metrics: dict[str, float] = {}
 
+    @property
+    def watch(self) -> Stopwatch:
+        return Stopwatch(self.counters.time_split)
+
     # ------------------------------------------------------------------ acting
     def _next_key(self) -> Any:
         self.key, sub = jax.random.split(self.key)
@@ -205,7 +216,11 @@ class Runner:
                 "eval_diverged": int(sum(r.diverged for r in results))}
 
     # ------------------------------------------------------------------ learning
-    def update(self, n: int) -> None:
+    def update(self, n: int, part: str = "updates") -> None:
+        with self.watch(part):
+            self._update(n)
+
+    def _update(self, n: int) -> None:
         for _ in range(n):
             batch = self.buffer.sample(self.np_rng, self.batch_size, self.seq_len)
             self.state, metrics = self.agent.update(self.state, batch)
@@ -224,7 +239,8 @@ class Runner:
             "env_random": get_random_state(env_random(self.env)),
             "eval_env_random": get_random_state(env_random(self.eval_env)),
             "counters": self.counters.__dict__, "last_metrics": self.last_metrics}
-        checkpoint.save(self.run_dir / rundir.CHECKPOINT_FILE, payload)
+        with self.watch("checkpointing"):
+            checkpoint.save(self.run_dir / rundir.CHECKPOINT_FILE, payload)
         if self.on_checkpoint:
             self.on_checkpoint(self)
 
@@ -274,7 +290,7 @@ class Runner:
         while c.phase1_updates < target:
             n = min(train.checkpoint_every, target - c.phase1_updates)
             started = time.perf_counter()
-            self.update(n)
+            self.update(n, "phase1")
             c.phase1_updates += n
             c.wall_time_s += time.perf_counter() - started
             log.phase1(c.phase1_updates, target, self.last_metrics)
@@ -288,7 +304,8 @@ class Runner:
         """Demonstrations when the spec asks for them; else a random-action warm-up."""
         train = self.spec.train
         if train.demos > 0:
-            episodes = self.demonstrations()
+            with self.watch("demos"):
+                episodes = self.demonstrations()
             for episode in episodes:
                 self.buffer.add(episode)
             lengths = [len(e) for e in episodes]
@@ -323,7 +340,7 @@ class Runner:
                 continue
             started = time.perf_counter()
             act, reset = self.policy(self.state, deterministic=train.explore_deterministic)
-            result = rollout(self.env, act, reset)
+            result = rollout(self.env, act, reset, watch=self.watch)
             self._record(result)
             self.update(math.ceil(result.length * train.updates_per_step))
             c.wall_time_s += time.perf_counter() - started
@@ -335,11 +352,14 @@ class Runner:
     def _evaluate(self, log: Any) -> None:
         c = self.counters
         started = time.perf_counter()
+        with self.watch("evaluation"):
+            evaluated = self.evaluate()
         row = {"env_steps": c.env_steps, "updates": c.updates, "episodes": c.episodes,
-               **self.evaluate(), "diverged_episodes": c.diverged}
+               **evaluated, "diverged_episodes": c.diverged}
         c.wall_time_s += time.perf_counter() - started
         row["wall_time_s"] = round(c.wall_time_s, 3)
         row.update({f"train/{k}": v for k, v in self.last_metrics.items()})
+        row.update({f"time/{k}_s": round(v, 3) for k, v in sorted(c.time_split.items())})
         c.history.append(row)
         self._schedule_next_eval(c.env_steps)
         rundir.write_metrics(self.run_dir, c.history)

@@ -31,7 +31,8 @@ def spec_file(tmp_path, text=SPEC):
 
 
 def without_wall_time(history):
-    return [{k: v for k, v in row.items() if k != "wall_time_s"} for row in history]
+    return [{k: v for k, v in row.items() if k != "wall_time_s" and not k.startswith("time/")}
+            for row in history]
 
 
 def test_a_run_writes_its_directory(tmp_path):
@@ -51,6 +52,10 @@ def test_a_run_writes_its_directory(tmp_path):
     assert len(rows) == len(history)
     assert {"env_steps", "updates", "success_rate", "mean_length", "mean_return", "wall_time_s",
             "train/critic_loss"} <= set(rows[0])
+    split = {k: float(v) for k, v in rows[-1].items() if k.startswith("time/")}
+    assert set(split) == {f"time/{part}_s" for part in (
+        "updates", "acting", "simulation", "evaluation", "checkpointing")}
+    assert all(v > 0 for v in split.values()) and sum(split.values()) <= 2 * float(rows[-1]["wall_time_s"]) + 5
     stored = rundir.read_spec(runner.run_dir)
     assert stored["spec"]["agent"]["params"]["batch_size"] == 16
     assert stored["versions"]["jax"] and "git_revision" in stored and "git_uncommitted" in stored
