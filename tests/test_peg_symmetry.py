@@ -14,7 +14,7 @@ import pytest
 
 from symrl.errors import SymmetryError
 from symrl.groups import load_group
-from symrl.reps import Layout, representation
+from symrl.reps import representation
 from symrl.tasks.peg_in_hole import PegInHoleConfig, ShapeConfig, make_task
 from symrl.tasks.peg_in_hole import task as tsk
 from symrl.tasks.peg_in_hole.symmetry import transform_physics_state
@@ -123,7 +123,8 @@ def test_one_step_equivariance_along_contact_rich_trajectory(tasks, name):
 def test_torque_as_polar_vector_fails_under_reflection(tasks):
     task = tasks["hexagon"]
     group = load_group("Fx")
-    wrong = Layout.of([("tip", "vector", 3), ("force", "vector", 3), ("torque", "vector", 3)])
+    wrong = make_task(PegInHoleConfig(part="hexagon", torque_kind="vector")).obs_layout
+    assert [f.kind for f in wrong.fields] == ["vector", "vector", "vector"]
     rho_right = representation(task.obs_layout, group)[1]
     rho_wrong = representation(wrong, group)[1]
     env, traj = _trajectory(task, seed=3)

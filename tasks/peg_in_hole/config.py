@@ -79,6 +79,10 @@ class PegInHoleConfig:
     insertion_depth_m: float = field(default=0.03, metadata={"gt": 0.0})
     n_substeps: int = field(default=50, metadata={"min": 1, "max": 1000})
     expert_style: Literal["human", "fast"] = "human"
+    # How the observation layout declares the F/T torque.  "pseudovector" is physically right;
+    # "vector" transforms it like a polar vector, as the reference code does (wrong under
+    # reflections), for the ablation that measures what that costs.
+    torque_kind: Literal["pseudovector", "vector"] = "pseudovector"
 
     def __post_init__(self) -> None:
         if self.clearance_m <= 0:

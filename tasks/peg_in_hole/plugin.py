@@ -16,19 +16,25 @@ from symrl.tasks.peg_in_hole.config import PegInHoleConfig
 from symrl.tasks.peg_in_hole.expert import ScriptedExpert
 from symrl.tasks.peg_in_hole.symmetry import transform_physics_state
 
-OBS_LAYOUT = Layout.of([("tip", "vector", 3), ("force", "vector", 3), ("torque", "pseudovector", 3)])
+def observation_layout(torque_kind: str = "pseudovector") -> Layout:
+    """Tip position and force are polar vectors; the torque is a pseudovector (or, for the
+    ablation, declared as the reference code treats it)."""
+    return Layout.of([("tip", "vector", 3), ("force", "vector", 3), ("torque", torque_kind, 3)])
+
+
+OBS_LAYOUT = observation_layout()
 ACTION_LAYOUT = Layout.of([("delta", "vector", 3)])
 
 
 class PegInHoleTask:
     """A peg-in-hole POMDP for one part; builds the geometry and the model once."""
 
-    obs_layout = OBS_LAYOUT
     action_layout = ACTION_LAYOUT
     state_dim = tsk.STATE_DIM
 
     def __init__(self, config: PegInHoleConfig) -> None:
         self.config = config
+        self.obs_layout = observation_layout(config.torque_kind)
         self.max_episode_steps = config.max_episode_steps
         self.geometry = mdl.build_geometry(config)
         self.mjcf_model = mdl.build_mjcf(config, self.geometry)
