@@ -27,17 +27,22 @@ def profile_table(run_dir: Path) -> list[str]:
         raise SystemExit(f"{run_dir}: its metrics.csv has no time/ columns (written by an older symrl)")
     first, last = rows[0], rows[-1]
     steps = last["env_steps"] - first["env_steps"]
-    per_k = {p: (last.get(f"time/{p}_s", 0.0) - first.get(f"time/{p}_s", 0.0)) * 1000 / steps
-             for p in PARTS}
+    per_k = {p: (_seconds(last, p) - _seconds(first, p)) * 1000 / steps for p in PARTS}
     total = sum(per_k.values())
     lines = [f"{run_dir}: {first['env_steps']:.0f} → {last['env_steps']:.0f} env steps, "
              f"{last['updates']:.0f} updates", "",
              "| part | s per 1,000 env steps | share |", "|---|---:|---:|"]
     lines += [f"| {p} | {v:.1f} | {v / total:.0%} |" for p, v in per_k.items()]
     lines += [f"| all | {total:.1f} | |", "",
-              f"once: phase 1 {first.get('time/phase1_s', 0.0):.0f} s, demonstrations "
-              f"{first.get('time/demos_s', 0.0):.0f} s"]
+              f"once: phase 1 {_seconds(first, 'phase1'):.0f} s, demonstrations "
+              f"{_seconds(first, 'demos'):.0f} s"]
     return lines
+
+
+def _seconds(row: dict, part: str) -> float:
+    """A time/ cell; empty (0 s) in rows written before that part first ran."""
+    value = row.get(f"time/{part}_s", "")
+    return value if isinstance(value, float) else 0.0
 
 
 def main() -> None:
