@@ -4,6 +4,7 @@ from pathlib import Path
 
 import pytest
 
+from symrl import rundir
 from symrl.cli import main
 from symrl.policy import TrainedPolicy
 from symrl.spec import load_spec
