@@ -11,7 +11,7 @@ from typing import Any, Sequence
 import yaml
 
 from symrl.errors import DataError
-from symrl.spec import Spec
+from symrl.spec import Spec, spec_from_data
 
 SPEC_FILE, METRICS_FILE, CHECKPOINT_FILE, POLICY_FILE = (
     "spec.yaml", "metrics.csv", "checkpoint.npz", "policy.npz")
@@ -72,7 +72,7 @@ def prepare(run_dir: Path, spec: Spec) -> bool:
             stored = record["spec"]
         except (yaml.YAMLError, KeyError, TypeError):
             raise DataError(f"{spec_path}: unreadable run spec; refusing to overwrite {run_dir}") from None
-        diff = sorted(_diff(stored, resolved))
+        diff = _new_fields_at_default(stored, resolved, sorted(_diff(stored, resolved)), spec)
         if diff == [BUDGET_FIELD] and budget(resolved) > budget(stored):
             extension = {"env_steps": budget(stored), "extended_by": provenance()["git_revision"]}
             record["budget_history"] = [*record.get("budget_history", []), extension]
@@ -87,6 +87,28 @@ def prepare(run_dir: Path, spec: Spec) -> bool:
     spec_path.write_text(yaml.safe_dump({"spec": resolved, "source": spec.source,
                                          **provenance()}, sort_keys=False))
     return False
+
+
+def _new_fields_at_default(stored: dict, resolved: dict, diff: list[str], spec: Spec) -> list[str]:
+    """The differences left once keys that a newer symrl added (absent from the stored spec) and
+    that hold their default are forgiven: a new option must not orphan every existing run."""
+    added = [key for key in diff if _lookup(stored, key) is _ABSENT]
+    if not added:
+        return diff
+    bare = {"task": {"name": spec.task.name}, "group": spec.group_decl, "agent": {"name": spec.agent.name}}
+    defaults = spec_from_data(bare, spec.source).resolved()
+    return [key for key in diff if key not in added or _lookup(resolved, key) != _lookup(defaults, key)]
+
+
+_ABSENT = object()
+
+
+def _lookup(tree: Any, dotted: str) -> Any:
+    for part in dotted.split("."):
+        if not isinstance(tree, dict) or part not in tree:
+            return _ABSENT
+        tree = tree[part]
+    return tree
 
 
 def refuse_legacy(run_dir: Path) -> None:

@@ -122,3 +122,19 @@ def test_diverging_episodes_are_counted_and_training_goes_on(tmp_path):
     assert runner.buffer.obs[: len(runner.buffer)].max() < 1e3      # no broken step was stored
     import numpy as np
     assert np.isfinite(runner.buffer.obs).all()
+
+
+def test_an_option_added_since_a_run_started_does_not_orphan_it(tmp_path):
+    """A run directory written before a new option existed resumes while that option is at its
+    default, and is refused when the new spec changes it."""
+    import yaml
+    spec = load_spec(spec_file(tmp_path))
+    run_dir = tmp_path / "run"
+    assert rundir.prepare(run_dir, spec) is False
+    record = yaml.safe_load((run_dir / rundir.SPEC_FILE).read_text())
+    del record["spec"]["agent"]["params"]["critic_layer_norm"]      # as an older symrl wrote it
+    (run_dir / rundir.SPEC_FILE).write_text(yaml.safe_dump(record, sort_keys=False))
+    rundir.prepare(run_dir, spec)
+    changed = load_spec(spec_file(tmp_path), ["agent.params.critic_layer_norm=true"])
+    with pytest.raises(DataError, match="critic_layer_norm"):
+        rundir.prepare(run_dir, changed)
