@@ -53,6 +53,7 @@ setup(
         "ray": ["ray>=2.40"],
         "video": ["imageio-ffmpeg>=0.5"],
         "gym": ["gymnasium>=1.0"],
+        "ur": ["ur-rtde>=1.5"],   # the UR robot backend (docs/real-robot.md); never run on a robot
     },
     entry_points={"console_scripts": ["symrl=symrl.cli:main"]},
 )

@@ -10,7 +10,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
+import numpy as np
+
 from symrl.errors import SpecError
+from symrl.tasks.peg_in_hole.safety import SafetyLimits
 
 PartName = Literal["triangle", "square", "pentagon", "hexagon", "round", "custom"]
 
@@ -99,3 +102,60 @@ class PegInHoleConfig:
     @property
     def shape_config(self) -> ShapeConfig:
         return self.shape if self.shape is not None else PARTS[self.part]
+
+
+@dataclass(frozen=True)
+class PegInHoleHardwareConfig(PegInHoleConfig):
+    """The paper's real-robot protocol (§VI) for the same parts, run through a robot backend.
+
+    Defaults are the paper's: 50-step episodes; δx, δy up to 1 cm and δz up to 0.25 cm per step;
+    −`force_penalty` on a step whose force norm exceeds `force_threshold_n` (10 N); −5 and the end
+    of the episode when the tip leaves `allowed_distance_m` of the hole centre (or a safety limit
+    stops the robot).  Success, decided from what a robot can measure: the tip `insertion_depth_m`
+    deep within the hole's inscribed circle with a force norm of at most `force_threshold_n` (a
+    peg resting on the plate with the arm pushed down that far would press far harder).
+    The start is randomised with the peg end just above the plate, as on the robot.
+    backend `mujoco` simulates it; `ur` drives a UR arm, `calibration` naming its YAML file.
+    """
+
+    max_episode_steps: int = field(default=50, metadata={"min": 1, "max": 100000})
+    force_threshold_n: float = field(default=10.0, metadata={"gt": 0.0})
+    expert_style: Literal["human", "fast"] = "fast"
+    backend: Literal["mujoco", "ur"] = "mujoco"
+    calibration: str | None = None
+    step_xy_m: float = field(default=0.01, metadata={"gt": 0.0, "max": 0.05})
+    step_z_m: float = field(default=0.0025, metadata={"gt": 0.0, "max": 0.05})
+    allowed_distance_m: float = field(default=0.08, metadata={"gt": 0.0, "max": 1.0})
+    out_of_bounds_penalty: float = field(default=5.0, metadata={"min": 0.0})
+    start_radius_m: float = field(default=0.05, metadata={"min": 0.0, "max": 1.0})
+    start_height_m: tuple[float, float] = (0.001, 0.003)
+    ft_cutoff_hz: float = field(default=50.0, metadata={"gt": 0.0})
+    safety: SafetyLimits = field(default_factory=SafetyLimits)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        low, high = self.start_height_m
+        step = float(np.hypot(self.step_xy_m, self.step_z_m))
+        z_min, z_max = self.safety.workspace_z_m
+        checks = [
+            (self.backend != "ur" or self.calibration is not None, "calibration",
+             "backend 'ur' needs a calibration file (host, hole_pose; see docs/real-robot.md)"),
+            (0.0 <= low <= high, "start_height_m", f"expected [low, high] with 0 ≤ low ≤ high, got "
+                                                   f"[{low}, {high}]"),
+            (step <= self.safety.max_step_m, "safety.max_step_m",
+             f"{self.safety.max_step_m} m is below the largest action step, {step:.4g} m "
+             f"(step_xy_m, step_z_m)"),
+            (self.allowed_distance_m + step <= min(self.safety.workspace_radius_m, z_max),
+             "allowed_distance_m", f"{self.allowed_distance_m} m plus one step ({step:.4g} m) "
+             f"reaches past the safety workspace (radius {self.safety.workspace_radius_m} m, top "
+             f"{z_max} m); the task's limit must end episodes before a safety limit stops the robot"),
+            (np.hypot(self.start_radius_m, high) < self.allowed_distance_m, "start_radius_m",
+             f"starts up to {self.start_radius_m} m from the axis and {high} m high lie outside "
+             f"allowed_distance_m ({self.allowed_distance_m} m)"),
+            (z_min < -self.insertion_depth_m, "safety.workspace_z_m",
+             f"its low end {z_min} m is not below -insertion_depth_m ({-self.insertion_depth_m} m): "
+             f"an insertion could never be reached"),
+        ]
+        for ok, key, message in checks:
+            if not ok:
+                raise SpecError(f"params.{key}: {message}")

@@ -26,11 +26,19 @@ ACTION_NOISE = 0.03
 
 
 class ScriptedExpert:
-    """policy(env) -> action; call it after every time step (it restarts on a new episode)."""
+    """policy(env) -> action; call it after every time step (it restarts on a new episode).
 
-    def __init__(self, rng: np.random.Generator, style: str = "human") -> None:
+    It plans in units of the default task's 1 cm action step; `step_m`, the task's metres per
+    action unit on each axis, rescales its commands, and the final clip to [-1, 1] then applies
+    the task's own limits (the hardware profile's 2.5 mm in z).
+    """
+
+    def __init__(self, rng: np.random.Generator, hole_radius_m: float, style: str = "human",
+                 step_m: tuple[float, float, float] = (tsk.ACTION_STEP_M,) * 3) -> None:
         self._rng = rng
+        self._hole_radius = hole_radius_m
         self._fast = style == "fast"
+        self._gain = tsk.ACTION_STEP_M / np.asarray(step_m, dtype=np.float64)
         self._phase = "approach"
 
     def _new_episode(self, start_xy: np.ndarray, hole_radius: float) -> None:
@@ -51,7 +59,7 @@ class ScriptedExpert:
         force, _ = physics.wrench_hole()
         target = physics.data.ctrl[:3]
         if physics.data.time < 1e-9:
-            self._new_episode(end[:2], env.task.hole_circumradius)
+            self._new_episode(end[:2], self._hole_radius)
         if self._rng.uniform() < self._pause:
             return np.zeros(3)
         touching = physics.data.ncon > 0   # privileged: MuJoCo's active contacts
@@ -61,7 +69,7 @@ class ScriptedExpert:
             self._phase = "insert"
         if self._phase == "insert" and end[2] > -DROPPED_M and force[2] < -RIM_FORCE_N:
             self._phase = "slide"   # pressing on the rim: back off, slide on, try again
-            return np.array([0.0, 0.0, 0.3])
+            return np.clip(np.array([0.0, 0.0, 0.3]) * self._gain, -1.0, 1.0)
         if self._phase == "approach":
             a_xy = (self._touch - end[:2]) / tsk.ACTION_STEP_M
             a_z = (-0.005 - end[2]) / tsk.ACTION_STEP_M
@@ -82,7 +90,7 @@ class ScriptedExpert:
             a_xy = _cap((desired - target[:2]) / tsk.ACTION_STEP_M, 0.3)
             a_z = 0.3 if force[2] < -JAM_FORCE_N else -self._v_insert
             a = np.array([*a_xy, a_z])
-        a = a + self._rng.normal(0.0, ACTION_NOISE, 3) * (not self._fast)
+        a = a * self._gain + self._rng.normal(0.0, ACTION_NOISE, 3) * (not self._fast)
         return np.clip(a, -1.0, 1.0)
 
 

@@ -172,3 +172,17 @@ def build_mjcf(config: PegInHoleConfig, geo: Geometry) -> mjcf.RootElement:
     root.sensor.add("force", name="ft_force", site="ft")
     root.sensor.add("torque", name="ft_torque", site="ft")
     return root
+
+
+def add_flange_ft_sensor(root: mjcf.RootElement, filter_state_size: int) -> None:
+    """The real arm's F/T sensor, before the wrist: a site on the wrist body at the flange.
+
+    MuJoCo's force/torque sensor at a site reports what the body's parent (the flange) exerts
+    on the subtree (wrist, F/T dummy, peg): everything the soft wrist transmits.  The filter's
+    state lives in `userdata`, so it is part of the physics state that is saved and restored.
+    """
+    root.find("body", "wrist").add("site", name="ft_flange", pos=(0, 0, FLANGE_TO_PIVOT_M),
+                                   size=(0.004,))
+    root.sensor.add("force", name="ft_flange_force", site="ft_flange")
+    root.sensor.add("torque", name="ft_flange_torque", site="ft_flange")
+    root.size.nuserdata = filter_state_size

@@ -16,6 +16,7 @@ from symrl.tasks.peg_in_hole.config import PegInHoleConfig
 from symrl.tasks.peg_in_hole.expert import ScriptedExpert
 from symrl.tasks.peg_in_hole.symmetry import transform_physics_state
 
+
 def observation_layout(torque_kind: str = "pseudovector") -> Layout:
     """Tip position and force are polar vectors; the torque is a pseudovector (or, for the
     ablation, declared as the reference code treats it)."""
@@ -43,8 +44,7 @@ class PegInHoleTask:
 
     def make_env(self, seed: int, observation: str = "pomdp") -> tsk.PegInHoleEnv:
         """A seeded dm_env; observation 'pomdp' (9-D F/T + tip) or 'state' (9-D peg pose)."""
-        if observation not in ("pomdp", "state"):
-            raise SpecError(f"observation: expected 'pomdp' or 'state', got {observation!r}")
+        check_observation(observation)
         physics = tsk.make_physics(self.mjcf_model)
         task = tsk.PegInHole(self.config, self.geometry.hole.inradius,
                              self.geometry.hole.circumradius, observation,
@@ -92,11 +92,17 @@ class PegInHoleTask:
         return (-self.config.force_penalty / (1.0 - gamma) if gamma < 1.0 else -math.inf), 1.0
 
     def expert(self, seed: int) -> Callable[[dm_env.Environment], np.ndarray]:
-        return ScriptedExpert(np.random.default_rng(seed), self.config.expert_style)
+        return ScriptedExpert(np.random.default_rng(seed), self.geometry.hole.circumradius,
+                              self.config.expert_style)
 
     @staticmethod
     def transform_physics_state(physics, g: np.ndarray) -> None:
         transform_physics_state(physics, g)
+
+
+def check_observation(observation: str) -> None:
+    if observation not in ("pomdp", "state"):
+        raise SpecError(f"observation: expected 'pomdp' or 'state', got {observation!r}")
 
 
 def make_task(config: PegInHoleConfig) -> PegInHoleTask:

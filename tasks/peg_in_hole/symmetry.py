@@ -3,15 +3,17 @@
 With G = diag(g, 1) acting on 3-D space: slide-joint triples (positions, velocities, warm-start
 accelerations) and the servo targets are polar vectors (v → G v); the wrist's ball joint turns
 by conjugation (R → G R Gᵀ, i.e. quaternion (w, u) → (w, det(G)·G u)); its angular velocity and
-angular warm-start acceleration are pseudovectors (ω → det(G)·G ω).  This is what the generic
-framework calls to build a transformed transition from a simulated one.
+angular warm-start acceleration are pseudovectors (ω → det(G)·G ω).  A model with the F/T
+filter's state in `userdata` (the hardware profile) has it moved as well: its forces are vectors,
+its torques pseudovectors.  This is what the generic framework calls to build a transformed
+transition from a simulated one.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from symrl.tasks.peg_in_hole import model as mdl
+from symrl.tasks.peg_in_hole import ft_filter, model as mdl
 
 
 def _lift(g: np.ndarray) -> tuple[np.ndarray, float]:
@@ -40,4 +42,6 @@ def transform_physics_state(physics, g: np.ndarray) -> None:
     d.qvel[v:v + 3] = det * big @ d.qvel[v:v + 3]
     d.qacc_warmstart[v:v + 3] = det * big @ d.qacc_warmstart[v:v + 3]
     d.ctrl[:3] = big @ d.ctrl[:3]   # the flange target (x, y, z)
+    if m.nuserdata:
+        ft_filter.transform_state(d.userdata, big, det)
     physics.forward()

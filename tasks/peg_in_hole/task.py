@@ -82,16 +82,7 @@ class PegInHole(base.Task):
     # --- dm_control hooks -------------------------------------------------------------------
     def initialize_episode(self, physics: Physics) -> None:
         """Arm tip uniform in a 5 cm disk (rotation invariant), peg end 5-12 cm above the plate."""
-        r = START_RADIUS_M * np.sqrt(self.random.uniform())
-        theta = self.random.uniform(0.0, 2.0 * np.pi)
-        lift = self.random.uniform(*START_LIFT_M)
-        start = np.array([r * np.cos(theta), r * np.sin(theta), lift])
-        hanging = mdl.WRIST_MASS_KG + mdl.FT_MASS_KG + mdl.PEG_MASS_KG
-        with physics.reset_context():
-            physics.named.data.qpos[list(mdl.FLANGE_JOINTS)] = start
-            # Start the wrist at its static sag so the first observation is at rest.
-            physics.named.data.qpos["wrist_z"] = hanging * physics.model.opt.gravity[2] / mdl.WRIST_K_N_PER_M
-            physics.data.ctrl[:] = start
+        place_arm(physics, random_start(self.random, START_RADIUS_M, START_LIFT_M))
         self.last_observation = self.get_observation(physics)
 
     def before_step(self, action: np.ndarray, physics: Physics) -> None:
@@ -125,14 +116,37 @@ class PegInHole(base.Task):
 
     # --- task predicates ----------------------------------------------------------------------
     def is_inserted(self, physics: Physics) -> bool:
-        end = physics.site_pos("peg_end")
-        return bool(end[2] <= -self._config.insertion_depth_m
-                    and np.hypot(end[0], end[1]) <= self._hole_inradius)
+        return in_hole(physics.site_pos("peg_end"), self._config.insertion_depth_m, self._hole_inradius)
 
     @staticmethod
     def left_workspace(physics: Physics) -> bool:
         tip = physics.site_pos("arm_tip")
         return bool(np.hypot(tip[0], tip[1]) >= WORKSPACE_RADIUS_M)
+
+
+def random_start(random: np.random.RandomState, radius_m: float,
+                 height_m: tuple[float, float]) -> np.ndarray:
+    """An arm-tip start uniform in a disk about the hole axis (rotation invariant), at a height
+    uniform in `height_m`."""
+    r = radius_m * np.sqrt(random.uniform())
+    theta = random.uniform(0.0, 2.0 * np.pi)
+    lift = random.uniform(*height_m)
+    return np.array([r * np.cos(theta), r * np.sin(theta), lift])
+
+
+def place_arm(physics: Physics, tip: np.ndarray) -> None:
+    """Reset the physics with the arm tip (and its servo target) at `tip`, the wrist at rest."""
+    hanging = mdl.WRIST_MASS_KG + mdl.FT_MASS_KG + mdl.PEG_MASS_KG
+    with physics.reset_context():
+        physics.named.data.qpos[list(mdl.FLANGE_JOINTS)] = tip
+        # Start the wrist at its static sag so the first observation is at rest.
+        physics.named.data.qpos["wrist_z"] = hanging * physics.model.opt.gravity[2] / mdl.WRIST_K_N_PER_M
+        physics.data.ctrl[:] = tip
+
+
+def in_hole(point: np.ndarray, depth_m: float, inradius_m: float) -> bool:
+    """At least `depth_m` below the plate's top surface, within the hole's inscribed circle."""
+    return bool(point[2] <= -depth_m and np.hypot(point[0], point[1]) <= inradius_m)
 
 
 def effective_action(action: np.ndarray) -> np.ndarray:
@@ -143,9 +157,12 @@ def effective_action(action: np.ndarray) -> np.ndarray:
 
 
 def pomdp_observation(physics: Physics) -> np.ndarray:
-    force, torque = physics.wrench_hole()
-    return np.concatenate([physics.site_pos("arm_tip") / POSITION_SCALE_M,
-                           force / FORCE_SCALE_N, torque / TORQUE_SCALE_NM])
+    return scaled_observation(physics.site_pos("arm_tip"), *physics.wrench_hole())
+
+
+def scaled_observation(tip: np.ndarray, force: np.ndarray, torque: np.ndarray) -> np.ndarray:
+    """The 9-D POMDP observation from the tip position (m), force (N) and torque (N·m)."""
+    return np.concatenate([tip / POSITION_SCALE_M, force / FORCE_SCALE_N, torque / TORQUE_SCALE_NM])
 
 
 def state_observation(physics: Physics) -> np.ndarray:
