@@ -1,0 +1,15 @@
+description: >-
+  Group-size ablation (issue 12, experiment 5): the square peg of square_FxyR4 with only the two axis mirrors (order 4),
+  a subgroup of its best group FxyR4. The paper: a bigger group learns faster.
+task:
+  name: peg_in_hole
+  params: {part: square}
+group: Fxy
+agent:
+  name: rsac_aug_aux
+train:
+  env_steps: 100000
+  demos: 100
+  eval_every: 1000
+eval:
+  episodes: 10
