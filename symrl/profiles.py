@@ -1,4 +1,5 @@
-"""Named budgets: `paper` is the paper's protocol, `cpu` and `quick` trade cost for time openly.
+"""Named budgets: `paper` is the paper's protocol, `cpu` and `quick` trade cost for time openly
+(and `cpu` adds one measured fix, a layer-normalised critic).
 
 A profile is a set of dotted overrides applied on top of the spec file (and under `--set`).
 Keys under `agent.params.` apply only to agents that have that parameter (an MLP agent has no
@@ -26,11 +27,14 @@ PROFILES: dict[str, dict[str, Any]] = {
     # Learns on one CPU core in about an hour: 20k env steps, 8 windows of 64 steps, 4 of the |G|
     # group copies per batch (RSAC-Aug-Aux, FxyR4: about 0.12 s per update on one core, against
     # 1.7 s on two for the paper's 32 × 200 × 8).  10k steps were too few for 2 of 3 seeds.
+    # LayerNorm in the critic (not in the paper): without it phase 1's critic diverged on 2 of 5
+    # RSAC-Aug-Aux seeds and on RSAC-Equi, and those runs never learned (docs/profiles.md).
     "cpu": {
         "train.env_steps": 20_000,
         "agent.params.batch_size": 8,
         "agent.params.seq_len": 64,
         "agent.params.group_samples": 4,
+        "agent.params.critic_layer_norm": True,
     },
     # A first look and the tests: minutes.
     "quick": {
