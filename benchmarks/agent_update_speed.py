@@ -1,6 +1,6 @@
 """Milliseconds per jitted update for every agent, at the paper and the cpu configuration.
 
-    XLA_FLAGS=--xla_cpu_multi_thread_eigen=true /work/venv/bin/python benchmarks/agent_update_speed.py
+    XLA_FLAGS=--xla_cpu_multi_thread_eigen=true python benchmarks/agent_update_speed.py
     … [--profile paper|cpu] [--agents rsac,rsac_aug_aux] [--repeats 5]
 
 Paper: 32 episodes × 200 steps, FxyR4 (|G| = 8), LSTM 128, all copies.  cpu: the documented

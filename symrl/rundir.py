@@ -11,7 +11,7 @@ from typing import Any, Sequence
 import yaml
 
 from symrl.errors import DataError
-from symrl.spec import Spec, spec_from_data
+from symrl.spec import Spec, portable_source, spec_from_data
 
 SPEC_FILE, METRICS_FILE, CHECKPOINT_FILE, POLICY_FILE = (
     "spec.yaml", "metrics.csv", "checkpoint.npz", "policy.npz")
@@ -84,7 +84,7 @@ def prepare(run_dir: Path, spec: Spec) -> bool:
                             "use another --run-dir or remove it")
         return (run_dir / CHECKPOINT_FILE).exists()
     run_dir.mkdir(parents=True, exist_ok=True)
-    spec_path.write_text(yaml.safe_dump({"spec": resolved, "source": spec.source,
+    spec_path.write_text(yaml.safe_dump({"spec": resolved, "source": portable_source(spec.source),
                                          **provenance()}, sort_keys=False))
     return False
 

@@ -90,12 +90,23 @@ class Spec:
         return dataclasses.replace(self, **changes)
 
 
+def shipped_spec_dir() -> Path:
+    return Path(str(resources.files("symrl.spec_files")))
+
+
+def portable_source(source: str) -> str:
+    """A spec's path as a run directory records it: a shipped spec as `specs/<name>.yaml`, so
+    that no machine's install path ends up in shared results."""
+    path = Path(source)
+    return f"specs/{path.name}" if path.parent.resolve() == shipped_spec_dir().resolve() else source
+
+
 def find_spec_file(name_or_path: str) -> Path:
     """A path as given, or the name of a shipped spec ('square_FxyR4')."""
     path = Path(name_or_path)
     if path.exists():
         return path
-    shipped = Path(str(resources.files("symrl.spec_files")))
+    shipped = shipped_spec_dir()
     candidate = shipped / (path.name if path.suffix else f"{path.name}.yaml")
     if candidate.exists():
         return candidate

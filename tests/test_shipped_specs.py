@@ -40,6 +40,7 @@ def test_shipped_peg_spec_runs_end_to_end(name, runs_root, capsys):
     run = runs_root / name / "rsac_aug_aux" / "seed0"
     assert (run / "metrics.csv").exists() and (run / "learning_curve.png").exists()
     assert "learning curve" in capsys.readouterr().out
+    assert rundir.read_spec(run)["source"] == f"specs/{name}.yaml"     # no install path
 
 
 def test_generalisation_and_replay(runs_root, tmp_path, capsys):

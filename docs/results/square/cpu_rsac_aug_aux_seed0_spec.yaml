@@ -53,7 +53,7 @@ spec:
     episodes: 10
     seed_offset: 10000
   profile: cpu
-source: /work/main/specs/square_FxyR4.yaml
+source: specs/square_FxyR4.yaml
 versions:
   symrl: 0.1.0
   jax: 0.10.2
