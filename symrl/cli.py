@@ -133,8 +133,9 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 
 def cmd_table(args: argparse.Namespace) -> int:
-    from symrl.analysis import expand_run_dirs, table
-    print("\n".join(table(expand_run_dirs(args.runs))))
+    from symrl.analysis import expand_run_dirs, seed_table, table
+    runs = expand_run_dirs(args.runs)
+    print("\n".join(seed_table(runs) if args.seeds else table(runs)))
     return 0
 
 
@@ -226,6 +227,8 @@ def build_parser() -> argparse.ArgumentParser:
     tb = sub.add_parser("table", help="converged episode length vs demos (the paper's Table II)",
                         description="Mean episode length over the last evaluations, beside the demos'.")
     tb.add_argument("runs", nargs="+", help="run directories or folders containing them")
+    tb.add_argument("--seeds", action="store_true",
+                    help="one markdown row per run instead: first ≥ 90 %% success, the end, wall time")
     rp = sub.add_parser("replay", help="record a video of a trained policy",
                         description="Render one deterministic episode of a run's policy to a video.")
     rp.add_argument("run", help="a run directory")

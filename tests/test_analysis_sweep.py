@@ -8,7 +8,7 @@ import pytest
 
 import fake_plugins  # noqa: F401  (registers the test-only plugins)
 from symrl import rundir
-from symrl.analysis import curves, expand_run_dirs, plot, table
+from symrl.analysis import curves, expand_run_dirs, plot, seed_table, table
 from symrl.cli import main
 from symrl.errors import SpecError
 from symrl.sweep import jobs, parse_seeds, run_local, run_ray
@@ -95,3 +95,18 @@ def test_ray_sweep_writes_the_same_run_directories(tmp_path, plugin_env):
     # the same grid point run locally resumes the finished run instead of training again
     again = run_local(grid, workers=1)
     assert again[0]["env_steps"] == results[0]["env_steps"]
+
+
+def test_the_seed_table_says_when_each_run_first_reached_90_percent(tmp_path):
+    for seed, success in ((0, [0.0, 0.9, 1.0]), (1, [0.0, 0.5, 0.8])):
+        run = tmp_path / f"seed{seed}"
+        run.mkdir()
+        (run / rundir.SPEC_FILE).write_text(f"spec: {{agent: {{name: rsac}}, train: {{seed: {seed}, "
+                                            "env_steps: 200}}\nsource: specs/point.yaml\n")
+        rundir.write_metrics(run, [{"env_steps": n, "success_rate": s, "mean_length": 20.0 - n / 20,
+                                    "wall_time_s": 60.0 * (i + 1), "train/q_mean": 0.5}
+                                   for i, (n, s) in enumerate(zip((0, 100, 200), success))])
+    header, _, reached, never = seed_table(expand_run_dirs([str(tmp_path)]))
+    assert "first ≥ 90%" in header
+    assert reached == "| point | rsac | 0 | 100 | 2.0 min | 100% | 10.0 | 0.50 | 3.0 min | 200 |"
+    assert never.startswith("| point | rsac | 1 | never | – | 80% |")
