@@ -7,18 +7,25 @@ from typing import Any
 import sympy as sp
 
 from symrl.api import Spaces
+from symrl.cpu_limit import cpu_limit
 from symrl.groups import FiniteGroup, shipped_group_names
 from symrl.errors import SymmetryError, SymrlError
 from symrl.reps import is_homomorphism
 from symrl.spec import Spec, build_task
 
 
+PROOF_SECONDS = 60.0     # a shipped part's proof takes a few seconds
+
+
 def check_spec(spec: Spec) -> list[str]:
     """Raise a SymrlError on the first problem; return the report lines otherwise."""
     task = build_task(spec)
     group = spec.group
+    too_slow = lambda: SymmetryError(f"{spec.source}: the exact symmetry proof took more than "
+                                     f"{PROOF_SECONDS:g} s of CPU time")
     try:  # the task's own proof first: its message names the offending element
-        task.check_symmetry(group)
+        with cpu_limit(PROOF_SECONDS, too_slow):
+            task.check_symmetry(group)
         spaces = Spaces.build(task.obs_layout, task.action_layout, group)
     except SymrlError as exc:
         raise SymmetryError(f"{spec.source}: {exc}") from None

@@ -31,6 +31,7 @@ import numpy as np
 import sympy as sp
 import yaml
 
+from symrl.cpu_limit import cpu_limit
 from symrl.errors import GroupError
 from symrl.exact import ExpressionError, parse_exact
 from symrl.naming import closest
@@ -164,9 +165,12 @@ class _Deadline:
 
     def check(self) -> None:
         if time.thread_time() >= self.end:
-            raise GroupError(f"{self.source}: exact proof exceeded {self.seconds:g} s of CPU time "
-                             "(its entries are too costly to compare exactly; use fewer or simpler "
-                             "generators)")
+            raise self.error()
+
+    def error(self) -> GroupError:
+        return GroupError(f"{self.source}: exact proof exceeded {self.seconds:g} s of CPU time "
+                          "(its entries are too costly to compare exactly; use fewer or simpler "
+                          "generators)")
 
 
 def _exactly_equal(a: sp.Matrix, b: sp.Matrix, deadline: _Deadline) -> bool:
@@ -199,12 +203,16 @@ def _too_many(source: str) -> GroupError:
 
 
 def _check_generator(g: sp.ImmutableMatrix, where: str, deadline: _Deadline) -> None:
+    """Singular, not orthogonal, not of finite order: refused.  The float tests come first, so a
+    matrix that floats already refuse costs no exact work (the 17-digit floats of an exactly
+    orthogonal matrix are orthogonal to far better than 1e-9)."""
     n = g.shape[0]
-    if is_zero(g.det()):
-        raise GroupError(f"{where}: singular matrix {g.tolist()}")
-    if not _exactly_equal(g.T * g, sp.eye(n), deadline):
-        raise GroupError(f"{where}: not orthogonal (gᵀg ≠ I) {g.tolist()}")
     a = _floats(g)
+    float_orthogonal = np.allclose(a.T @ a, np.eye(n), atol=1e-9)
+    if not float_orthogonal and abs(np.linalg.det(a)) < 1e-12 and is_zero(g.det()):
+        raise GroupError(f"{where}: singular matrix {g.tolist()}")
+    if not float_orthogonal or not _exactly_equal(g.T * g, sp.eye(n), deadline):
+        raise GroupError(f"{where}: not orthogonal (gᵀg ≠ I) {g.tolist()}")
     power = a.copy()
     for _ in range(MAX_ORDER):
         if np.allclose(power, np.eye(n), atol=1e-9):
@@ -224,10 +232,11 @@ def group_from_generators(name: str, generators: Sequence[sp.Matrix], source: st
         raise GroupError(f"{source}: generators have mixed sizes {[g.shape[0] for g in generators]}")
     gens = [sp.ImmutableMatrix(g) for g in generators]
     deadline = _Deadline(source, PROOF_SECONDS)
-    planar = _planar_group(name, gens, source, labels, deadline) if sizes == {2} else None
-    if planar is not None:
-        return planar
-    return _closure_group(name, gens, source, labels, deadline)
+    with cpu_limit(PROOF_SECONDS, deadline.error):     # a single sympy call can outlast the checks
+        planar = _planar_group(name, gens, source, labels, deadline) if sizes == {2} else None
+        if planar is not None:
+            return planar
+        return _closure_group(name, gens, source, labels, deadline)
 
 
 # ---------------------------------------------------------------- plane groups: C_n and D_n

@@ -17,6 +17,7 @@ from typing import Any, Sequence
 import yaml
 
 from symrl import registry
+from symrl.cpu_limit import cpu_limit
 from symrl.config import build, to_plain
 from symrl.errors import GroupError, SpecError
 from symrl.groups import FiniteGroup, group_from_mapping, load_group
@@ -180,11 +181,18 @@ def spec_from_data(data: Any, source: str, overrides: Sequence[str] = (),
                 profile=profile_name, description=str(data.get("description", "")))
 
 
+TASK_BUILD_SECONDS = 60.0     # a shipped part builds in under 5 s
+
+
 def build_task(spec: Spec) -> Any:
     """The spec's task object.  A task checks what its config alone cannot (an outline that
     crosses itself, a plate too small for the hole); its errors then get the file and the key."""
+    too_slow = lambda: SpecError(f"{spec.source}: task: building it took more than "
+                                 f"{TASK_BUILD_SECONDS:g} s of CPU time (an exact outline too costly "
+                                 "to construct; simplify its expressions)")
     try:
-        return registry.get_task(spec.task.name).factory(spec.task.params)
+        with cpu_limit(TASK_BUILD_SECONDS, too_slow):
+            return registry.get_task(spec.task.name).factory(spec.task.params)
     except SpecError as exc:
         message = str(exc)
         if message.startswith(spec.source):

@@ -205,3 +205,19 @@ def test_an_agent_state_comes_back_in_its_own_structure(finished_run):
     assert jax.tree_util.tree_structure(state) == jax.tree_util.tree_structure(template)
     with pytest.raises(DataError, match="does not match this agent"):
         checkpoint.restructure({"actor": stored["actor"]}, template, "here")
+
+
+def test_an_entry_that_asks_for_a_huge_exact_computation_is_stopped(tmp_path, capsys, monkeypatch):
+    """Within the grammar, yet its exact orthogonality test would expand a 7-term sum to the
+    16th power: the CPU limit answers in one line instead of a hang."""
+    from symrl import groups
+    monkeypatch.setattr(groups, "PROOF_SECONDS", 1.0)
+    s = "(sqrt(2)+sqrt(3)+sqrt(5)+sqrt(7)+sqrt(11)+sqrt(13))"
+    entry = f"1 + ({s}+1)**16 - ({s}**2+2*{s}+1)**8"
+    path = tmp_path / "heavy.yaml"
+    path.write_text(f"name: heavy\ngenerators:\n  - [[{entry!r}, 0], [0, 1]]\n")
+    started = time.process_time()
+    assert main(["group", "check", str(path)]) == 2
+    assert time.process_time() - started < 5.0
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and str(path) in err and "exceeded 1 s of CPU time" in err
