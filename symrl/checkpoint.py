@@ -64,6 +64,14 @@ def load(path: Path) -> dict[str, Any]:
     return payload
 
 
+def agent_state(payload: dict[str, Any], agent: Any, where: str) -> Any:
+    """The payload's agent state in the structure `agent` builds (its fresh state is the
+    template), for a checkpoint or a policy alike."""
+    if "agent_state" not in payload:
+        raise DataError(f"{where}: not a symrl checkpoint or policy (no agent_state)")
+    return restructure(payload["agent_state"], agent.init(jax.random.PRNGKey(0)), where)
+
+
 def restructure(stored: Any, template: Any, where: str) -> Any:
     """`stored`'s leaves in `template`'s pytree structure (named tuples and all), after checking
     that every leaf has the template's shape and dtype."""

@@ -27,11 +27,7 @@ class TrainedPolicy:
         if not path.exists():
             raise DataError(f"{self.run_dir}: no {rundir.POLICY_FILE} or checkpoint yet")
         self.task, self.spaces, self.agent = build(self.spec)
-        stored = checkpoint.load(path)
-        if "agent_state" not in stored:
-            raise DataError(f"{path}: not a symrl policy (no agent_state)")
-        self.state = checkpoint.restructure(stored["agent_state"],
-                                            self.agent.init(jax.random.PRNGKey(0)), str(path))
+        self.state = checkpoint.agent_state(checkpoint.load(path), self.agent, str(path))
         self.key = jax.random.PRNGKey(0)
 
     def actor(self):

@@ -218,13 +218,10 @@ class Runner:
     # ------------------------------------------------------------------ learning
     def update(self, n: int, part: str = "updates") -> None:
         with self.watch(part):
-            self._update(n)
-
-    def _update(self, n: int) -> None:
-        for _ in range(n):
-            batch = self.buffer.sample(self.np_rng, self.batch_size, self.seq_len)
-            self.state, metrics = self.agent.update(self.state, batch)
-            self.counters.updates += 1
+            for _ in range(n):
+                batch = self.buffer.sample(self.np_rng, self.batch_size, self.seq_len)
+                self.state, metrics = self.agent.update(self.state, batch)
+                self.counters.updates += 1
         if n:
             self.last_metrics = {k: float(v) for k, v in metrics.items()}
 
@@ -248,8 +245,7 @@ class Runner:
         path = self.run_dir / rundir.CHECKPOINT_FILE
         payload = checkpoint.load(path)
         try:
-            self.state = checkpoint.restructure(payload["agent_state"],
-                                                self.agent.init(jax.random.PRNGKey(0)), str(path))
+            self.state = checkpoint.agent_state(payload, self.agent, str(path))
             self.buffer.load_state_dict(payload["buffer"])
             self.np_rng.bit_generator.state = payload["np_rng"]
             self.key = jax.numpy.asarray(payload["key"])

@@ -194,11 +194,15 @@ def build_task(spec: Spec) -> Any:
         with cpu_limit(TASK_BUILD_SECONDS, too_slow):
             return registry.get_task(spec.task.name).factory(spec.task.params)
     except SpecError as exc:
-        message = str(exc)
-        if message.startswith(spec.source):
-            raise
-        where = "task." if message.startswith("params.") else "task: "
-        raise SpecError(f"{spec.source}: {where}{message}") from None
+        raise SpecError(_located(str(exc), spec.source, "task")) from None
+
+
+def _located(message: str, source: str, section: str) -> str:
+    """A plugin's or a group's error with the file and the section in front, unless it names
+    the file already; `params.x` keys become `section.params.x`."""
+    if message.startswith(source):
+        return message
+    return f"{source}: {section}{'.' if message.startswith('params.') else ': '}{message}"
 
 
 def resolve_group(decl: Any, source: str) -> tuple[FiniteGroup, Any]:
@@ -209,8 +213,7 @@ def resolve_group(decl: Any, source: str) -> tuple[FiniteGroup, Any]:
         if isinstance(decl, dict):
             return group_from_mapping(decl, f"{source}: group"), decl
     except GroupError as exc:
-        message = str(exc)
-        raise SpecError(message if message.startswith(source) else f"{source}: group: {message}") from None
+        raise SpecError(_located(str(exc), source, "group")) from None
     raise SpecError(f"{source}: group: expected a group name or a mapping with name and generators, "
                     f"got {decl!r}")
 

@@ -23,7 +23,6 @@ def observation_layout(torque_kind: str = "pseudovector") -> Layout:
     return Layout.of([("tip", "vector", 3), ("force", "vector", 3), ("torque", torque_kind, 3)])
 
 
-OBS_LAYOUT = observation_layout()
 ACTION_LAYOUT = Layout.of([("delta", "vector", 3)])
 
 
