@@ -3,8 +3,8 @@
     XLA_FLAGS=--xla_cpu_multi_thread_eigen=true python benchmarks/agent_update_speed.py
     … [--profile paper|cpu] [--agents rsac,rsac_aug_aux] [--repeats 5]
 
-Paper: 32 episodes × 200 steps, FxyR4 (|G| = 8), LSTM 128, all copies.  cpu: the documented
-cheaper profile (see benchmarks/results/agent_update_speed.md).  Compile time is reported
+Paper: 32 episodes × 200 steps, FxyR4 (|G| = 8), LSTM 128, all copies.  cpu: the shipped `cpu`
+profile's agent parameters (symrl/profiles.py).  Compile time is reported
 separately from the steady-state time (median of `repeats` calls after one warm-up).
 """
 
@@ -17,14 +17,16 @@ import time
 import jax
 import numpy as np
 
+from symrl import profiles as symrl_profiles
 from symrl.api import Batch, Spaces
 from symrl.groups import load_group
 from symrl.agents import rsac, rsac_equi, sac
 from symrl.reps import Layout
 
-PROFILES = {"paper": dict(batch_size=32, seq_len=200),
-            "cpu": dict(batch_size=16, seq_len=64, group_samples=4)}
-REFERENCE_S = {"rsac": 0.19, "rsac_aug_aux": 1.6}     # PyTorch reference, this machine
+# the agent parameters of symrl's own profiles (the paper's are the agents' defaults)
+PROFILES = {name: {key.removeprefix("agent.params."): value for key, value in overrides.items()
+                   if key.startswith("agent.params.")}
+            for name, overrides in symrl_profiles.PROFILES.items() if name in ("paper", "cpu")}
 # imported directly (not via the registry) so the benchmark needs no task plugin
 AGENTS = {"sac_obs": (sac.SACConfig, sac.make_sac), "rsac": (rsac.RSACConfig, rsac.make_rsac),
           "rsac_aug": (rsac.RSACAugConfig, rsac.make_rsac),
@@ -48,17 +50,22 @@ def random_batch(spaces: Spaces, batch: int, steps: int, seed: int = 0) -> Batch
                  np.ones((batch, steps), np.float32))
 
 
+def profile_config(config_cls: type, profile: str):
+    """The agent's config with the profile's parameters that it has."""
+    fields = {f.name for f in dataclasses.fields(config_cls)}
+    return config_cls(**{k: v for k, v in PROFILES[profile].items() if k in fields})
+
+
 def time_agent(name: str, profile: str, repeats: int) -> tuple[float, float, float]:
     """(compile seconds, median seconds per update, GFLOP per update from XLA's cost model)."""
     config_cls, factory = AGENTS[name]
-    fields = {f.name for f in dataclasses.fields(config_cls)}
-    params = {k: v for k, v in PROFILES[profile].items() if k in fields}
-    config = config_cls(**params)
+    config = profile_config(config_cls, profile)
     spaces = peg_spaces()
     agent = factory(config, spaces)
     batch = random_batch(spaces, config.batch_size, config.seq_len)
     if name == "sac_obs":   # same number of transitions as the recurrent agents
-        batch = random_batch(spaces, PROFILES[profile]["batch_size"], PROFILES[profile]["seq_len"])
+        recurrent = profile_config(rsac.RSACConfig, profile)
+        batch = random_batch(spaces, recurrent.batch_size, recurrent.seq_len)
     state = agent.init(jax.random.PRNGKey(0))
     t0 = time.perf_counter()
     compiled = agent.update.lower(state, batch).compile()
@@ -85,16 +92,13 @@ def main() -> None:
     args = parser.parse_args()
     profiles = list(PROFILES) if args.profile == "all" else [args.profile]
     print(f"jax {jax.__version__}, devices {jax.devices()}")
-    print("| profile | agent | compile s | ms / update | GFLOP / update | GFLOP/s | reference ms |")
-    print("|---|---|---|---|---|---|---|")
+    print("| profile | agent | compile s | ms / update | GFLOP / update | GFLOP/s |")
+    print("|---|---|---|---|---|---|")
     for profile in profiles:
         for name in args.agents.split(","):
             compile_s, step_s, gflop = time_agent(name, profile, args.repeats)
-            ref = REFERENCE_S.get(name) if profile == "paper" else None
-            ref_txt = f"{ref * 1e3:.0f}" if ref else "–"
             print(f"| {profile} | {name} | {compile_s:.1f} | {step_s * 1e3:.1f} | {gflop:.1f} | "
-                  f"{gflop / step_s:.0f} | {ref_txt} |",
-                  flush=True)
+                  f"{gflop / step_s:.0f} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -29,8 +29,9 @@ PROFILES: dict[str, dict[str, Any]] = {
     # 1.7 s on two for the paper's 32 × 200 × 8).  10k steps were too few for 2 of 3 seeds.
     # LayerNorm in the critic (not in the paper): without it phase 1's critic diverged on 2 of 5
     # RSAC-Aug-Aux seeds and on RSAC-Equi, and those runs never learned (docs/profiles.md).
+    # A cap: a spec that already asks for fewer steps (the 10k-step hardware setting) keeps them.
     "cpu": {
-        "train.env_steps": 20_000,
+        "train.env_steps": Cap(20_000),
         "agent.params.batch_size": 8,
         "agent.params.seq_len": 64,
         "agent.params.group_samples": 4,

@@ -61,6 +61,11 @@ def test_profiles(tmp_path):
     assert load_spec(path, ["train.env_steps=7"], profile="quick").train.env_steps == 7  # --set wins
 
 
+def test_the_cpu_profile_caps_the_step_budget_and_never_raises_it():
+    assert load_spec("square_FxyR4", profile="cpu").train.env_steps == 20_000
+    assert load_spec("square_FxyR4_hardware", profile="cpu").train.env_steps == 10_000
+
+
 @pytest.mark.parametrize("edit,message", [
     (("train: {env_steps: 1000, seed: 3}", "train: {env_stepz: 1000}"),
      r"train\.env_stepz: unknown key, did you mean 'env_steps'\?"),

@@ -1,0 +1,83 @@
+"""symrl's update time against the authors' PyTorch agent, side by side on one core, in one sitting.
+
+    python benchmarks/update_speed_vs_reference.py [--rounds 2] [--iters 5] \
+        [--reference ../shared/reference-bench] [--out benchmarks/results/update_vs_reference.md]
+
+Each round times the reference (`run.sh --threads 1`: RSAC and RSAC-Aug-Aux, 32 × 200-step
+episodes, FxyR4) and then symrl's paper-profile RSAC, RSAC-Aug-Aux and RSAC-Equi with one XLA
+thread (benchmarks/agent_update_speed.py).  Rounds alternate the two, so a change in the
+machine's load shows up as a difference between rounds, not as a difference between the tools.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ["XLA_FLAGS"] = "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1"
+
+import argparse  # noqa: E402
+import datetime  # noqa: E402
+import json  # noqa: E402
+import platform  # noqa: E402
+import subprocess  # noqa: E402
+import tempfile  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import agent_update_speed  # noqa: E402
+
+# symrl agent -> the reference harness's name for the same algorithm
+PAIRS = {"rsac": "normal", "rsac_aug_aux": "aug-aux"}
+EQUI = "rsac_equi"
+
+
+def reference_ms(reference: Path, iters: int) -> dict[str, float]:
+    """Median ms per update of each reference agent (one thread, T = 200, B = 32)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "ref.json"
+        subprocess.run([str(reference / "run.sh"), "--threads", "1", "--iters", str(iters),
+                        "--T", "200", "--agents", *PAIRS.values(), "--json", str(out)],
+                       check=True, stdout=subprocess.DEVNULL)
+        results = json.loads(out.read_text())["results"]
+    return {r["agent"]: 1e3 * r["median_s"] for r in results}
+
+
+def symrl_ms(iters: int) -> dict[str, float]:
+    return {name: 1e3 * agent_update_speed.time_agent(name, "paper", iters)[1]
+            for name in [*PAIRS, EQUI]}
+
+
+def load_average() -> str:
+    return " / ".join(f"{x:.1f}" for x in os.getloadavg())
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--iters", type=int, default=5)
+    parser.add_argument("--reference", type=Path, default=Path("../shared/reference-bench"))
+    parser.add_argument("--out", type=Path, default=Path("benchmarks/results/update_vs_reference.md"))
+    args = parser.parse_args()
+    lines = ["| round | started (UTC) | load 1/5/15 min | agent | reference ms | symrl ms | "
+             "symrl / reference |", "|---|---|---|---|---:|---:|---:|"]
+    for k in range(1, args.rounds + 1):
+        started, load = datetime.datetime.now(datetime.UTC).strftime("%H:%M"), load_average()
+        ref = reference_ms(args.reference, args.iters)
+        ours = symrl_ms(args.iters)
+        for name, ref_name in PAIRS.items():
+            lines.append(f"| {k} | {started} | {load} | {name} | {ref[ref_name]:.0f} | "
+                         f"{ours[name]:.0f} | {ours[name] / ref[ref_name]:.2f} |")
+        lines.append(f"| {k} | {started} | {load} | {EQUI} | – | {ours[EQUI]:.0f} | "
+                     f"{ours[EQUI] / ref[PAIRS['rsac']]:.2f} of reference RSAC |")
+        print("\n".join(lines[-3:]), flush=True)
+    header = [f"Measured {datetime.date.today()} on {platform.machine()}, {os.cpu_count()} cores, "
+              "one thread each (torch.set_num_threads(1); XLA single-threaded Eigen). Median of "
+              f"{args.iters} updates after warm-up; paper batch: 32 × 200-step episodes, FxyR4.",
+              "", "    python benchmarks/update_speed_vs_reference.py "
+              f"--rounds {args.rounds} --iters {args.iters}", ""]
+    args.out.write_text("\n".join(["# Update time against the reference, side by side", "",
+                                   *header, *lines]) + "\n")
+    print(args.out)
+
+
+if __name__ == "__main__":
+    main()
