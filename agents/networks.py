@@ -240,7 +240,9 @@ class RecurrentCore(hk.Module):
                  ) -> tuple[jax.Array, tuple[jax.Array, ...]]:
         if carry is None:
             carry = self.initial_state(x.shape[0])
-        xw = jnp.swapaxes(self.input(x), 0, 1)           # time-major, all steps in one matmul
+        # time-major before the projection: the transpose then moves d_in-wide rows, not the
+        # 4H-wide projections (that transpose and its copy cost as much as a whole scan)
+        xw = self.input(jnp.swapaxes(x, 0, 1))
         w_h = self.recurrent.weight()
         if self.kind == "lstm":
             hs, carry = lstm_scan(xw, w_h, *carry)
