@@ -120,10 +120,13 @@ def table(runs: Sequence[Path]) -> list[str]:
 def seed_table(runs: Sequence[Path], threshold: float = 0.9) -> list[str]:
     """One markdown row per run: when it first reached `threshold` success (env steps and the
     run's wall time then, phase 1 included), its success and episode length at the last
-    evaluation, its mean Q after phase 1, and its wall time so far."""
+    evaluation, its mean success over all evaluations (the area under its learning curve: the
+    sample efficiency that a final success of 100 % hides), its mean Q after phase 1, and its
+    wall time so far."""
     lines = [f"| spec | agent | seed | first ≥ {threshold:.0%} (env steps) | wall time then | "
-             "success at the end | length at the end | Q after phase 1 | wall time | env steps |",
-             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "success at the end | length at the end | mean success over evaluations | "
+             "Q after phase 1 | wall time | env steps |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for run in runs:
         rows, record = rundir.read_metrics(run), rundir.read_spec(run)
         spec, agent = _label(record)
@@ -132,8 +135,9 @@ def seed_table(runs: Sequence[Path], threshold: float = 0.9) -> list[str]:
             f"{first['env_steps']:.0f}", f"{first['wall_time_s'] / 60:.1f} min")
         q = rows[0].get("train/q_mean")
         last = rows[-1]
+        area = np.mean([r["success_rate"] for r in rows])
         lines.append(f"| {spec} | {agent} | {record['spec']['train']['seed']} | {reached[0]} | "
                      f"{reached[1]} | {last['success_rate']:.0%} | {last['mean_length']:.1f} | "
-                     f"{q if isinstance(q, str) else f'{q:.2f}'} | {last['wall_time_s'] / 60:.1f} min | "
+                     f"{area:.0%} | {q if isinstance(q, str) else f'{q:.2f}'} | {last['wall_time_s'] / 60:.1f} min | "
                      f"{last['env_steps']:.0f} |")
     return lines

@@ -108,5 +108,5 @@ def test_the_seed_table_says_when_each_run_first_reached_90_percent(tmp_path):
                                    for i, (n, s) in enumerate(zip((0, 100, 200), success))])
     header, _, reached, never = seed_table(expand_run_dirs([str(tmp_path)]))
     assert "first ≥ 90%" in header
-    assert reached == "| point | rsac | 0 | 100 | 2.0 min | 100% | 10.0 | 0.50 | 3.0 min | 200 |"
-    assert never.startswith("| point | rsac | 1 | never | – | 80% |")
+    assert reached == "| point | rsac | 0 | 100 | 2.0 min | 100% | 10.0 | 63% | 0.50 | 3.0 min | 200 |"
+    assert never.startswith("| point | rsac | 1 | never | – | 80% | 10.0 | 43% |")
