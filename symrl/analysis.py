@@ -134,10 +134,11 @@ def seed_table(runs: Sequence[Path], threshold: float = 0.9) -> list[str]:
         reached = ("never", "–") if first is None else (
             f"{first['env_steps']:.0f}", f"{first['wall_time_s'] / 60:.1f} min")
         q = rows[0].get("train/q_mean")
+        q_text = q if isinstance(q, str) else f"{q:.2f}"
         last = rows[-1]
         area = np.mean([r["success_rate"] for r in rows])
         lines.append(f"| {spec} | {agent} | {record['spec']['train']['seed']} | {reached[0]} | "
                      f"{reached[1]} | {last['success_rate']:.0%} | {last['mean_length']:.1f} | "
-                     f"{area:.0%} | {q if isinstance(q, str) else f'{q:.2f}'} | {last['wall_time_s'] / 60:.1f} min | "
+                     f"{area:.0%} | {q_text} | {last['wall_time_s'] / 60:.1f} min | "
                      f"{last['env_steps']:.0f} |")
     return lines
