@@ -24,9 +24,11 @@ class Cap:
 PROFILES: dict[str, dict[str, Any]] = {
     # The paper: 100k env steps, batch 32 whole episodes, all |G| copies, eval every 1000 steps.
     "paper": {},
-    # Learns on one CPU core in about an hour: 20k env steps, 8 windows of 64 steps, 4 of the |G|
-    # group copies per batch (RSAC-Aug-Aux, FxyR4: about 0.12 s per update on one core, against
-    # 1.7 s on two for the paper's 32 × 200 × 8).  10k steps were too few for 2 of 3 seeds.
+    # Learns on one CPU core in about 35 min: 20k env steps, 8 windows of 64 steps, 2 of the |G|
+    # group copies per batch (the identity and one drawn at random; RSAC-Aug-Aux, FxyR4: about
+    # 0.07 s per update on one core, against 1.7 s on two for the paper's 32 × 200 × 8).  4
+    # copies learned no faster in env steps at twice the cost.  10k steps were too few for 2 of 3
+    # seeds.
     # LayerNorm in the critic (not in the paper): without it phase 1's critic diverged on 2 of 5
     # RSAC-Aug-Aux seeds and on RSAC-Equi, and those runs never learned (docs/profiles.md).
     # A cap: a spec that already asks for fewer steps (the 10k-step hardware setting) keeps them.
@@ -34,7 +36,7 @@ PROFILES: dict[str, dict[str, Any]] = {
         "train.env_steps": Cap(20_000),
         "agent.params.batch_size": 8,
         "agent.params.seq_len": 64,
-        "agent.params.group_samples": 4,
+        "agent.params.group_samples": 2,
         "agent.params.critic_layer_norm": True,
     },
     # A first look and the tests: minutes.
