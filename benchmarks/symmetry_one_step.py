@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import itertools
 import platform
 
 import mujoco
@@ -31,22 +32,29 @@ FORCE_SCALE_N = 50.0     # the observation's force unit (tasks/peg_in_hole/task.
 
 
 def trajectories() -> list[list[np.ndarray]]:
-    """Three open-loop pushes: gentle (below 50 N), pressing, and jamming."""
-    gentle = [np.array([0.5, 0.2, -0.3])] * 20 + [np.array([-0.4, -0.1, -0.2])] * 20
-    press = [np.array([0.6, 0.3, -1.0])] * 25 + [np.array([-0.5, -0.2, -1.0])] * 25
-    jam = press + [np.array([0.0, 0.0, -1.0])] * 40
-    return [gentle, press, jam]
+    """Open-loop pushes: gentle (below 50 N), pressing, jamming (these three slide off the plate),
+    and two that stay on the plate: a short slide across the hole then a push straight down,
+    and a slide with a turn."""
+    a = np.array
+    gentle = [a([0.5, 0.2, -0.3])] * 20 + [a([-0.4, -0.1, -0.2])] * 20
+    press = [a([0.6, 0.3, -1.0])] * 25 + [a([-0.5, -0.2, -1.0])] * 25
+    jam = press + [a([0.0, 0.0, -1.0])] * 40
+    across = [a([0.15, 0.07, -1.0])] * 25 + [a([-0.15, -0.07, -1.0])] * 25 + [a([0.0, 0.0, -1.0])] * 40
+    turn = [a([0.1, -0.2, -0.6])] * 20 + [a([-0.2, 0.2, -1.0])] * 30 + [a([0.05, 0.0, -1.0])] * 30
+    return [gentle, press, jam, across, turn]
 
 
-def errors_by_force(spec_name: str, seed: int = 0) -> dict[tuple[float, float], tuple[float, int]]:
+def errors_by_force(spec_name: str, seeds: int = 3) -> dict[tuple[float, float], tuple[float, int]]:
+    """Worst error and state count per force bin, over every trajectory from `seeds` starts."""
     spec = load_spec(spec_name)
     task, group = build_task(spec), spec.group
     rho_obs = representation(task.obs_layout, group)
     rho_act = representation(task.action_layout, group)
     kind = mujoco.mjtState.mjSTATE_INTEGRATION
-    env, probe = task.make_env(seed), task.make_env(seed + 1)
+    probe = task.make_env(seeds)
     worst = {b: (0.0, 0) for b in BINS}
-    for actions in trajectories():
+    for seed, actions in itertools.product(range(seeds), trajectories()):
+        env = task.make_env(seed)
         ts = env.reset()
         for action in actions:
             if ts.last():

@@ -226,7 +226,8 @@ def test_a_bad_symmetric_shape_is_one_line(tmp_path, capsys, shape, message):
 def test_signed_permutation_symmetries_commute_with_the_simulator_to_rounding(part):
     """Pressing into the plate beside the hole, then sliding over it and into the hole (up to
     about 1,800 N): one step from g·s equals g·(one step from s) to 1e-9 for every quarter turn
-    and mirror.  The round peg does not, above 50 N (benchmarks/results/symmetry_one_step.md)."""
+    and mirror.  The round peg does not, nor does any shape jammed above 200 N on other
+    trajectories (benchmarks/results/symmetry_one_step.md)."""
     config = PARTS[part][0]
     task = make_task(config)
     press = iter([np.array([0.6, 0.3, -1.0])] * 25 + [np.array([-0.5, -0.2, -1.0])] * 25
