@@ -56,3 +56,21 @@ def test_generalisation_and_replay(runs_root, tmp_path, capsys):
                  "--width", "96", "--height", "72"]) == 0
     video = Path(capsys.readouterr().out.strip())
     assert video.exists() and video.stat().st_size > 1000
+
+
+def test_the_trace_example_prints_each_step_of_a_hardware_policy(runs_root, capsys, monkeypatch):
+    """examples/trace_policy.py, as docs/results/hardware/ uses it: one line per step, to the end."""
+    import runpy
+    import sys
+    run = runs_root / "square_FxyR4_hardware" / "rsac_aug_aux" / "seed0"
+    if not (run / rundir.POLICY_FILE).exists():  # when run on its own
+        assert main(["run", "square_FxyR4_hardware", *TINY, "--runs-root", str(runs_root)]) == 0
+    capsys.readouterr()
+    script = Path(__file__).parents[1] / "examples" / "trace_policy.py"
+    monkeypatch.setattr(sys, "argv", [str(script), str(run), "--episodes", "1", "--every", "1"])
+    runpy.run_path(str(script), run_name="__main__")
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith("episode 0: tip starts at")
+    steps = [int(line.split()[1]) for line in lines[1:]]
+    assert steps == list(range(1, len(steps) + 1)) and 1 <= len(steps) <= 50
+    assert all("|f|" in line and "reward" in line for line in lines[1:])
