@@ -23,12 +23,12 @@ import numpy as np
 from symrl.reps import representation
 from symrl.runner import flat_obs
 from symrl.spec import build_task, load_spec
+from symrl.tasks.peg_in_hole.task import FORCE_SCALE_N
 
 SPECS = {"square": "square_FxyR4", "cross": "cross_FxyR4", "round": "round_FxyR4",
          "triangle": "triangle_R3", "pentagon": "pentagon_R5", "hexagon": "hexagon_R6",
          "star": "star_FxR5"}
 BINS = ((0.0, 50.0), (50.0, 200.0), (200.0, np.inf))
-FORCE_SCALE_N = 50.0     # the observation's force unit (tasks/peg_in_hole/task.py)
 
 
 def trajectories() -> list[list[np.ndarray]]:

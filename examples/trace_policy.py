@@ -29,18 +29,20 @@ def main() -> None:
     for episode in range(args.episodes):
         ts, prev, step = env.reset(), None, 0
         reset()
-        print(f"episode {episode}: tip starts at {_tip_mm(ts.observation)} mm")
+        obs = flat_obs(ts.observation)
+        print(f"episode {episode}: tip starts at {_tip_mm(obs)} mm")
         while not ts.last():
-            prev = act(flat_obs(ts.observation).astype(np.float32), prev)
+            prev = act(obs.astype(np.float32), prev)
             ts, step = env.step(prev), step + 1
+            obs = flat_obs(ts.observation)
             if step % args.every == 0 or ts.last():
-                force = np.linalg.norm(flat_obs(ts.observation)[3:6]) * FORCE_SCALE_N
-                print(f"  step {step:3d}  action {np.round(prev, 2)}  tip {_tip_mm(ts.observation)} mm"
+                force = np.linalg.norm(obs[3:6]) * FORCE_SCALE_N
+                print(f"  step {step:3d}  action {np.round(prev, 2)}  tip {_tip_mm(obs)} mm"
                       f"  |f| {force:5.1f} N  reward {ts.reward:+.2f}")
 
 
-def _tip_mm(observation) -> np.ndarray:
-    return np.round(flat_obs(observation)[:3] * POSITION_SCALE_M * 1e3, 1)
+def _tip_mm(obs: np.ndarray) -> np.ndarray:
+    return np.round(obs[:3] * POSITION_SCALE_M * 1e3, 1)
 
 
 if __name__ == "__main__":
