@@ -217,13 +217,15 @@ class Runner:
 
     # ------------------------------------------------------------------ learning
     def update(self, n: int, part: str = "updates") -> None:
+        """n updates.  The metrics are read inside the stopwatch: jax dispatches updates
+        asynchronously, and reading them is where the wait for the last ones happens."""
         with self.watch(part):
             for _ in range(n):
                 batch = self.buffer.sample(self.np_rng, self.batch_size, self.seq_len)
                 self.state, metrics = self.agent.update(self.state, batch)
                 self.counters.updates += 1
-        if n:
-            self.last_metrics = {k: float(v) for k, v in metrics.items()}
+            if n:
+                self.last_metrics = {k: float(v) for k, v in metrics.items()}
 
     def demonstrations(self) -> list[Episode]:
         return demos_for_run(self.task, self.spec, self.observation, self.runs_root)

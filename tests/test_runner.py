@@ -2,6 +2,8 @@
 
 import csv
 import textwrap
+import time
+from types import SimpleNamespace
 
 import pytest
 
@@ -59,6 +61,23 @@ def test_a_run_writes_its_directory(tmp_path):
     stored = rundir.read_spec(runner.run_dir)
     assert stored["spec"]["agent"]["params"]["batch_size"] == 16
     assert stored["versions"]["jax"] and "git_revision" in stored and "git_uncommitted" in stored
+
+
+class SlowToRead:
+    """A metric that is still being computed: reading it waits, as a jax array would."""
+
+    def __float__(self):
+        time.sleep(0.2)
+        return 0.0
+
+
+def test_the_updates_stopwatch_includes_the_wait_for_asynchronous_updates(tmp_path):
+    runner = Runner(load_spec(spec_file(tmp_path)), run_dir=tmp_path / "run", quiet=True)
+    runner.buffer = SimpleNamespace(sample=lambda *args: None)
+    runner.agent = SimpleNamespace(update=lambda state, batch: (state, {"loss": SlowToRead()}))
+    runner.update(3)
+    assert runner.counters.time_split["updates"] >= 0.2
+    assert runner.counters.updates == 3
 
 
 def test_a_killed_run_resumes_to_the_same_result(tmp_path):
