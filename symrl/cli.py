@@ -115,14 +115,19 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
+    """A markdown table, one row per (policy, spec): the generalisation study in one command."""
+    from symrl.analysis import expand_run_dirs
     from symrl.policy import TrainedPolicy
     from symrl.spec import load_spec
-    policy = TrainedPolicy(args.run)
-    target = load_spec(args.spec) if args.spec else None
-    result = policy.evaluate(target, episodes=args.n, seed=args.seed)
-    name = target.source if target else policy.spec.source
-    print(f"{args.run} on {name}: success {result['success_rate']:.2f} over {args.n} episodes, "
-          f"mean length {result['mean_length']:.1f}")
+    targets = [load_spec(s) for s in args.spec] if args.spec else [None]
+    print("| run | evaluated on | episodes | success | mean length |\n|---|---|---:|---:|---:|")
+    for run in expand_run_dirs(args.runs):
+        policy = TrainedPolicy(run)
+        for target in targets:
+            result = policy.evaluate(target, episodes=args.n, seed=args.seed)
+            name = Path((target or policy.spec).source).stem
+            print(f"| {run} | {name} | {args.n} | {result['success_rate']:.0%} | "
+                  f"{result['mean_length']:.1f} |", flush=True)
     return 0
 
 
@@ -210,11 +215,13 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--seed", type=int, default=0)
     render.add_argument("--width", type=int, default=640)
     render.add_argument("--height", type=int, default=480)
-    ev = sub.add_parser("eval", help="evaluate a trained policy, e.g. on another shape",
-                        description="Deterministic episodes of a run's final policy on its own spec "
-                                    "or on --spec OTHER (the paper's generalisation study).")
-    ev.add_argument("run", help="a run directory")
-    ev.add_argument("--spec", help="another spec to evaluate on")
+    ev = sub.add_parser("eval", help="evaluate trained policies, e.g. on other shapes",
+                        description="Deterministic episodes of each run's final policy on its own "
+                                    "spec or on every --spec given (the paper's generalisation "
+                                    "study); prints a markdown table.")
+    ev.add_argument("runs", nargs="+", help="run directories or folders containing them")
+    ev.add_argument("--spec", action="append", help="a spec to evaluate on (repeatable; default: "
+                                                   "each run's own)")
     ev.add_argument("-n", type=int, default=20, help="episodes (default 20)")
     ev.add_argument("--seed", type=int, default=12345)
     pl = sub.add_parser("plot", help="learning curves: success vs env steps, mean ± std over seeds",

@@ -81,8 +81,13 @@ def test_local_sweep_then_plot_table_and_eval(tmp_path, plugin_env, capsys):
     assert (returns >= 0).all() and (returns <= 1).all()
     lines = table(runs)
     assert len(lines) == 3 and "rsac" in lines[1] + lines[2]
-    assert main(["eval", str(runs[0]), "--spec", spec_file(tmp_path), "-n", "3"]) == 0
-    assert "success" in capsys.readouterr().out
+    capsys.readouterr()
+    # the generalisation study in one command: every policy on every spec, one row each
+    assert main(["eval", str(runs[0]), str(runs[1]), "--spec", spec_file(tmp_path),
+                 "--spec", spec_file(tmp_path), "-n", "3"]) == 0
+    rows = capsys.readouterr().out.strip().splitlines()
+    assert rows[0].startswith("| run | evaluated on |") and len(rows) == 2 + 2 * 2
+    assert all(row.split(" | ")[1] == "point" and row.endswith("|") for row in rows[2:])
 
 
 def test_ray_sweep_writes_the_same_run_directories(tmp_path, plugin_env):
