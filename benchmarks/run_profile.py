@@ -15,6 +15,7 @@ import tempfile
 from pathlib import Path
 
 from symrl import rundir
+from symrl.errors import SymrlError
 from symrl.runner import Runner
 from symrl.spec import load_spec
 
@@ -58,7 +59,10 @@ def main() -> None:
     p.add_argument("--set", dest="overrides", action="append", default=[])
     args = p.parse_args()
     if args.run_dir is not None:
-        print("\n".join(profile_table(args.run_dir)))
+        try:
+            print("\n".join(profile_table(args.run_dir)))
+        except SymrlError as exc:
+            raise SystemExit(f"run_profile: {exc}") from None
         return
     overrides = [*args.overrides, f"train.env_steps={args.env_steps}"]
     spec = load_spec(args.spec, overrides, profile=args.profile, agent=args.agent)
