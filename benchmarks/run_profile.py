@@ -29,10 +29,9 @@ def profile_table(run_dir: Path) -> list[str]:
     first, last = rows[0], rows[-1]
     steps = last["env_steps"] - first["env_steps"]
     per_k = {p: (_seconds(last, p) - _seconds(first, p)) * 1000 / steps for p in PARTS}
+    total = (last["wall_time_s"] - first["wall_time_s"]) * 1000 / steps
     # the wall clock's share that no stopwatch saw: a check on the split itself
-    per_k["not in a part"] = (last["wall_time_s"] - first["wall_time_s"]) * 1000 / steps \
-        - sum(per_k.values())
-    total = sum(per_k.values())
+    per_k["not in a part"] = total - sum(per_k.values())
     lines = [f"{run_dir}: {first['env_steps']:.0f} → {last['env_steps']:.0f} env steps, "
              f"{last['updates']:.0f} updates", "",
              "| part | s per 1,000 env steps | share |", "|---|---:|---:|"]
