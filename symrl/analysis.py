@@ -5,40 +5,63 @@ from __future__ import annotations
 import json
 from collections import defaultdict
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
 from symrl import rundir
 from symrl.errors import DataError
 
-DEMO_STATS_FILE = "demos.json"
 CONVERGED_EVALS = 3
+SEED_FIELD = "train.seed"
 METRICS = {"success_rate": "evaluation success rate", "mean_return": "evaluation return",
            "mean_length": "evaluation episode length"}
 
 
 def expand_run_dirs(paths: Sequence[str]) -> list[Path]:
-    """Run directories given directly or found below the given folders (runs/square_FxyR4).
+    """Runs given directly or found below the given folders (runs/square_FxyR4): run
+    directories, and runs exported to a results folder (docs/results/fig5), named by their stem.
 
     Below a folder, runs that have not evaluated yet are left out, so a sweep in progress can be
-    plotted; a run directory named directly must have metrics.
+    plotted; a run named directly must have metrics.
     """
     found: list[Path] = []
+    spec_suffix = rundir.EXPORTED_SUFFIXES[rundir.SPEC_FILE]
     for p in map(Path, paths):
-        if (p / rundir.SPEC_FILE).exists():
-            found.append(p)
-        else:
-            found += sorted(q.parent for q in p.glob(f"**/{rundir.SPEC_FILE}")
-                            if (q.parent / rundir.METRICS_FILE).exists())
+        stem = rundir.exported_stem(p)
+        if (p / rundir.SPEC_FILE).exists() or stem is not None:
+            found.append(p if stem is None else stem)
+            continue
+        dirs = [q.parent for q in p.glob(f"**/{rundir.SPEC_FILE}")]
+        stems = [rundir.exported_stem(q) for q in p.glob(f"**/*{spec_suffix}")]
+        found += sorted(r for r in dirs + [s for s in stems if s is not None]
+                        if rundir.run_file(r, rundir.METRICS_FILE).exists())
     if not found:
         raise DataError(f"{', '.join(paths)}: no run directories found (no {rundir.SPEC_FILE})")
     return found
 
 
-def _label(record: dict) -> tuple[str, str]:
-    """(spec file stem, agent) of a run's spec.yaml record."""
-    return Path(record.get("source", "run")).stem, record["spec"]["agent"]["name"]
+def _labels(records: Sequence[dict]) -> list[tuple[str, str]]:
+    """(spec file stem, agent) of each run's spec.yaml record.  Runs of one spec and agent whose
+    resolved specs differ other than in the seed (a `--set` override) are different curves: the
+    agent's name then carries the differing fields, e.g. sac_state [task.params.force_penalty=0]."""
+    base = [(Path(r.get("source", "run")).stem, r["spec"]["agent"]["name"]) for r in records]
+    flat = [dict(_flatten(r["spec"])) for r in records]
+    for f in flat:
+        f.pop(SEED_FIELD, None)
+    labels = []
+    for i, key in enumerate(base):
+        peers = [f for k, f in zip(base, flat) if k == key]
+        differ = sorted(k for k in flat[i] if len({repr(f.get(k)) for f in peers if k in f}) > 1)
+        note = ", ".join(f"{k}={flat[i][k]}" for k in differ)
+        labels.append((key[0], f"{key[1]} [{note}]" if note else key[1]))
+    return labels
+
+
+def _flatten(tree: Any, prefix: str = "") -> list[tuple[str, Any]]:
+    if isinstance(tree, dict):
+        return [kv for k, v in tree.items() for kv in _flatten(v, f"{prefix}{k}.")]
+    return [(prefix[:-1], tree)]
 
 
 def curves(runs: Sequence[Path], metric: str = "success_rate"
@@ -50,11 +73,12 @@ def curves(runs: Sequence[Path], metric: str = "success_rate"
     budget); a run still going drops out of the mean after its last evaluation.
     """
     grouped = defaultdict(list)
-    for run in runs:
-        rows, record = rundir.read_metrics(run), rundir.read_spec(run)
+    records = [rundir.read_spec(run) for run in runs]
+    for run, record, label in zip(runs, records, _labels(records)):
+        rows = rundir.read_metrics(run)
         steps = np.array([r["env_steps"] for r in rows])
         finished = steps[-1] >= rundir.budget(record["spec"])
-        grouped[_label(record)].append((steps, np.array([r[metric] for r in rows]), finished))
+        grouped[label].append((steps, np.array([r[metric] for r in rows]), finished))
     out = {}
     for key, series in grouped.items():
         grid = np.unique(np.concatenate([s for s, _, _ in series]))
@@ -99,20 +123,20 @@ def plot(runs: Sequence[Path], out: Path, title: str | None = None,
 def table(runs: Sequence[Path]) -> list[str]:
     """The paper's Table II: converged episode length (mean of the last evaluations) vs demos."""
     grouped = defaultdict(list)
-    for run in runs:
+    for run, label in zip(runs, _labels([rundir.read_spec(run) for run in runs])):
         rows = rundir.read_metrics(run)[-CONVERGED_EVALS:]
-        demo_file = run / DEMO_STATS_FILE
+        demo_file = rundir.run_file(run, rundir.DEMO_STATS_FILE)
         demo = json.loads(demo_file.read_text()) if demo_file.exists() else None
-        label = _label(rundir.read_spec(run))
         grouped[label].append((np.mean([r["mean_length"] for r in rows]),
                                np.mean([r["success_rate"] for r in rows]), demo))
-    lines = [f"{'spec':22s} {'agent':14s} {'seeds':>5s} {'success':>8s} {'converged length':>17s} "
+    w = max([14] + [len(agent) for _, agent in grouped])
+    lines = [f"{'spec':22s} {'agent':{w}s} {'seeds':>5s} {'success':>8s} {'converged length':>17s} "
              f"{'demo length':>12s}"]
     for (spec, agent), values in sorted(grouped.items()):
         lengths = [v[0] for v in values]
         demo = next((v[2] for v in values if v[2]), None)
         demo_text = f"{demo['mean_length']:.1f}" if demo else "-"
-        lines.append(f"{spec:22s} {agent:14s} {len(values):5d} {np.mean([v[1] for v in values]):8.2f} "
+        lines.append(f"{spec:22s} {agent:{w}s} {len(values):5d} {np.mean([v[1] for v in values]):8.2f} "
                      f"{np.mean(lengths):9.1f} ± {np.std(lengths):5.1f} {demo_text:>12s}")
     return lines
 
@@ -127,9 +151,9 @@ def seed_table(runs: Sequence[Path], threshold: float = 0.9) -> list[str]:
              "success at the end | length at the end | mean success over evaluations | "
              "Q after phase 1 | wall time | env steps |",
              "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
-    for run in runs:
-        rows, record = rundir.read_metrics(run), rundir.read_spec(run)
-        spec, agent = _label(record)
+    records = [rundir.read_spec(run) for run in runs]
+    for run, record, (spec, agent) in zip(runs, records, _labels(records)):
+        rows = rundir.read_metrics(run)
         first = next((r for r in rows if r["success_rate"] >= threshold), None)
         reached = ("never", "–") if first is None else (
             f"{first['env_steps']:.0f}", f"{first['wall_time_s'] / 60:.1f} min")

@@ -144,6 +144,16 @@ def cmd_table(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_export(args: argparse.Namespace) -> int:
+    """Finished runs into a results folder as flat files that table and plot read again."""
+    from symrl import rundir
+    from symrl.analysis import expand_run_dirs
+    for run in expand_run_dirs(args.runs):
+        stem = rundir.export(run, Path(args.to), args.prefix)
+        print(f"{run} -> {rundir.run_file(stem, rundir.METRICS_FILE)}")
+    return 0
+
+
 def cmd_replay(args: argparse.Namespace) -> int:
     from symrl.policy import TrainedPolicy
     print(TrainedPolicy(args.run).record(Path(args.out), seed=args.seed, width=args.width,
@@ -168,7 +178,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "groups": cmd_groups, "check": cmd_check, "run": cmd_run, "demos": cmd_demos,
     "render": cmd_render, "eval": cmd_eval, "plot": cmd_plot, "table": cmd_table,
-    "replay": cmd_replay, "sweep": cmd_sweep, "symmetries": cmd_symmetries,
+    "replay": cmd_replay, "export": cmd_export, "sweep": cmd_sweep, "symmetries": cmd_symmetries,
 }
 
 
@@ -226,16 +236,24 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--seed", type=int, default=12345)
     pl = sub.add_parser("plot", help="learning curves: success vs env steps, mean ± std over seeds",
                         description="Plot evaluation success rate against phase-2 environment steps.")
-    pl.add_argument("runs", nargs="+", help="run directories or folders containing them")
+    pl.add_argument("runs", nargs="+", help="run directories, exported runs or folders of either")
     pl.add_argument("-o", "--out", required=True, help="output PNG")
     pl.add_argument("--title")
     pl.add_argument("--metric", default="success_rate",
                     help="success_rate (default), mean_return or mean_length")
     tb = sub.add_parser("table", help="converged episode length vs demos (the paper's Table II)",
                         description="Mean episode length over the last evaluations, beside the demos'.")
-    tb.add_argument("runs", nargs="+", help="run directories or folders containing them")
+    tb.add_argument("runs", nargs="+", help="run directories, exported runs or folders of either")
     tb.add_argument("--seeds", action="store_true",
                     help="one markdown row per run instead: first ≥ 90 %% success, the end, wall time")
+    ex = sub.add_parser("export", help="copy finished runs into a results folder (CSV, spec, demos)",
+                        description="Write each finished run's metrics, resolved spec and demo "
+                                    "statistics as PREFIX_<agent>_seed<k>.csv, _spec.yaml and "
+                                    "_demos.json; table and plot read the folder like run "
+                                    "directories.")
+    ex.add_argument("runs", nargs="+", help="run directories or folders containing them")
+    ex.add_argument("--to", required=True, help="the results folder")
+    ex.add_argument("--prefix", required=True, help="file name prefix, e.g. cpu")
     rp = sub.add_parser("replay", help="record a video of a trained policy",
                         description="Render one deterministic episode of a run's policy to a video.")
     rp.add_argument("run", help="a run directory")

@@ -1,9 +1,15 @@
-"""Run directories: runs/<spec>/<agent>/seed<k>/ with the resolved spec, metrics and checkpoints."""
+"""Run directories: runs/<spec>/<agent>/seed<k>/ with the resolved spec, metrics and checkpoints.
+
+A finished run is committed to a results folder as three flat files named by one stem,
+<stem>.csv, <stem>_spec.yaml and <stem>_demos.json (`export`).  Reading a run takes either form,
+so tables and plots can be drawn again from committed results alone.
+"""
 
 from __future__ import annotations
 
 import csv
 import importlib.metadata
+import shutil
 import subprocess
 from pathlib import Path
 from typing import Any, Sequence
@@ -13,8 +19,9 @@ import yaml
 from symrl.errors import DataError
 from symrl.spec import Spec, portable_source, spec_from_data
 
-SPEC_FILE, METRICS_FILE, CHECKPOINT_FILE, POLICY_FILE = (
-    "spec.yaml", "metrics.csv", "checkpoint.npz", "policy.npz")
+SPEC_FILE, METRICS_FILE, CHECKPOINT_FILE, POLICY_FILE, DEMO_STATS_FILE = (
+    "spec.yaml", "metrics.csv", "checkpoint.npz", "policy.npz", "demos.json")
+EXPORTED_SUFFIXES = {SPEC_FILE: "_spec.yaml", METRICS_FILE: ".csv", DEMO_STATS_FILE: "_demos.json"}
 # Older symrl pickled these; a pickle can run code on load, so such directories are refused.
 LEGACY_PICKLES = ("checkpoint.pkl", "policy.pkl")
 BUDGET_FIELD = "train.env_steps"
@@ -126,8 +133,42 @@ def budget(resolved: dict[str, Any]) -> int:
     return resolved[section][key]
 
 
+def run_file(run: Path, name: str) -> Path:
+    """The file `name` (SPEC_FILE, METRICS_FILE or DEMO_STATS_FILE) of a run directory, or of a
+    run exported as flat files, given by their stem."""
+    run = Path(run)
+    if run.is_dir():
+        return run / name
+    return run.parent / f"{run.name}{EXPORTED_SUFFIXES[name]}"
+
+
+def exported_stem(path: Path) -> Path | None:
+    """The stem of an exported run that `path` names (its stem or its spec), else None."""
+    path = Path(path)
+    suffix = EXPORTED_SUFFIXES[SPEC_FILE]
+    stem = path.parent / path.name[:-len(suffix)] if path.name.endswith(suffix) else path
+    return stem if not stem.is_dir() and run_file(stem, SPEC_FILE).is_file() else None
+
+
+def export(run_dir: Path, out_dir: Path, prefix: str) -> Path:
+    """Copy a finished run's spec, metrics and demo statistics into `out_dir` as
+    <prefix>_<agent>_seed<k>{.csv,_spec.yaml,_demos.json}; returns the stem."""
+    record, rows = read_spec(run_dir), read_metrics(run_dir)
+    steps, total = rows[-1]["env_steps"], budget(record["spec"])
+    if steps < total:
+        raise DataError(f"{run_dir}: unfinished ({steps:,.0f} of {total:,} env steps); "
+                        "export finished runs only")
+    spec = record["spec"]
+    stem = Path(out_dir) / f"{prefix}_{spec['agent']['name']}_seed{spec['train']['seed']}"
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    for name in EXPORTED_SUFFIXES:
+        if run_file(run_dir, name).exists():
+            shutil.copyfile(run_file(run_dir, name), run_file(stem, name))
+    return stem
+
+
 def read_spec(run_dir: Path) -> dict[str, Any]:
-    path = Path(run_dir) / SPEC_FILE
+    path = run_file(run_dir, SPEC_FILE)
     if not path.exists():
         raise DataError(f"{run_dir}: not a run directory (no {SPEC_FILE})")
     return yaml.safe_load(path.read_text())
@@ -157,7 +198,7 @@ def write_metrics(run_dir: Path, rows: Sequence[dict[str, Any]]) -> None:
 
 
 def read_metrics(run_dir: Path) -> list[dict[str, float]]:
-    path = Path(run_dir) / METRICS_FILE
+    path = run_file(run_dir, METRICS_FILE)
     if not path.exists():
         raise DataError(f"{run_dir}: no {METRICS_FILE} (has the run evaluated yet?)")
     with open(path, newline="") as f:

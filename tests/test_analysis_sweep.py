@@ -115,3 +115,44 @@ def test_the_seed_table_says_when_each_run_first_reached_90_percent(tmp_path):
     assert "first ≥ 90%" in header
     assert reached == "| point | rsac | 0 | 100 | 2.0 min | 100% | 10.0 | 63% | 0.50 | 3.0 min | 200 |"
     assert never.startswith("| point | rsac | 1 | never | – | 80% | 10.0 | 43% |")
+
+
+def test_exported_runs_read_back_like_run_directories_and_unfinished_ones_are_refused(tmp_path, capsys):
+    for seed in (0, 1):
+        run = tmp_path / "runs" / f"seed{seed}"
+        fake_run(run, "rsac", [0, 100, 200], [0.0, 0.5, 1.0 - seed / 2])
+        (run / rundir.SPEC_FILE).write_text(
+            f"spec: {{agent: {{name: rsac}}, train: {{seed: {seed}, env_steps: 200}}}}\n"
+            "source: specs/point.yaml\n")
+        (run / rundir.DEMO_STATS_FILE).write_text('{"mean_length": 80.0}')
+    fake_run(tmp_path / "running" / "seed2", "rsac", [0, 100], [0.0, 0.0])
+    results = tmp_path / "results"
+    assert main(["export", str(tmp_path / "runs"), "--to", str(results), "--prefix", "cpu"]) == 0
+    assert sorted(p.name for p in results.iterdir()) == [
+        f"cpu_rsac_seed{k}{suffix}" for k in (0, 1) for suffix in (".csv", "_demos.json", "_spec.yaml")]
+    exported = expand_run_dirs([str(results)])
+    assert [p.name for p in exported] == ["cpu_rsac_seed0", "cpu_rsac_seed1"]
+    assert expand_run_dirs([str(results / "cpu_rsac_seed1_spec.yaml")]) == exported[1:]
+    original = expand_run_dirs([str(tmp_path / "runs")])
+    assert table(exported) == table(original)
+    assert str(curves(exported)) == str(curves(original))
+    assert table(exported)[1].split()[-1] == "80.0"               # the demos' length came along
+    capsys.readouterr()
+    assert main(["export", str(tmp_path / "running" / "seed2"), "--to", str(results),
+                 "--prefix", "cpu"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.endswith("unfinished (100 of 200 env steps); export finished runs only")
+    assert len(err.splitlines()) == 1 and len(list(results.iterdir())) == 6
+
+
+def test_runs_whose_specs_differ_beyond_the_seed_are_separate_curves_named_by_the_difference(tmp_path):
+    for name, seed, penalty in (("a", 0, 0.1), ("b", 1, 0.1), ("c", 0, 0.0)):
+        run = tmp_path / name
+        fake_run(run, "sac_state", [0, 200], [0.0, 1.0])
+        (run / rundir.SPEC_FILE).write_text(
+            f"spec: {{agent: {{name: sac_state}}, task: {{params: {{force_penalty: {penalty}}}}}, "
+            f"train: {{seed: {seed}, env_steps: 200}}}}\nsource: specs/square.yaml\n")
+    data = curves(expand_run_dirs([str(tmp_path)]))
+    assert {k: v[-1] for k, v in data.items()} == {
+        ("square", "sac_state [task.params.force_penalty=0.0]"): 1,
+        ("square", "sac_state [task.params.force_penalty=0.1]"): 2}
