@@ -1,11 +1,13 @@
 """Milliseconds per jitted update for every agent, at the paper and the cpu configuration.
 
     XLA_FLAGS=--xla_cpu_multi_thread_eigen=true python benchmarks/agent_update_speed.py
-    … [--profile paper|cpu] [--agents rsac,rsac_aug_aux] [--repeats 5]
+    … [--profile paper|cpu] [--agents rsac,rsac_aug_aux] [--repeats 5] [--interleave ROUNDS]
 
 Paper: 32 episodes × 200 steps, FxyR4 (|G| = 8), LSTM 128, all copies.  cpu: the shipped `cpu`
 profile's agent parameters (symrl/profiles.py).  Compile time is reported
 separately from the steady-state time (median of `repeats` calls after one warm-up).
+--interleave compiles every agent first and then alternates them, `repeats` updates each per
+round: a change in the machine's load then hits every agent alike, so their ratio is reliable.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import time
+from typing import Callable
 
 import jax
 import numpy as np
@@ -56,8 +59,9 @@ def profile_config(config_cls: type, profile: str):
     return config_cls(**{k: v for k, v in PROFILES[profile].items() if k in fields})
 
 
-def time_agent(name: str, profile: str, repeats: int) -> tuple[float, float, float]:
-    """(compile seconds, median seconds per update, GFLOP per update from XLA's cost model)."""
+def compiled_update(name: str, profile: str) -> tuple[float, float, Callable[[], None]]:
+    """(compile seconds, GFLOP per update from XLA's cost model, a call that makes one update
+    and waits for it), after one warm-up update."""
     config_cls, factory = AGENTS[name]
     config = profile_config(config_cls, profile)
     spaces = peg_spaces()
@@ -66,22 +70,44 @@ def time_agent(name: str, profile: str, repeats: int) -> tuple[float, float, flo
     if name == "sac_obs":   # same number of transitions as the recurrent agents
         recurrent = profile_config(rsac.RSACConfig, profile)
         batch = random_batch(spaces, recurrent.batch_size, recurrent.seq_len)
-    state = agent.init(jax.random.PRNGKey(0))
+    state = [agent.init(jax.random.PRNGKey(0))]
     t0 = time.perf_counter()
-    compiled = agent.update.lower(state, batch).compile()
+    compiled = agent.update.lower(state[0], batch).compile()
     compile_s = time.perf_counter() - t0
     cost = compiled.cost_analysis()
     cost = cost[0] if isinstance(cost, (list, tuple)) else cost
     gflop = float(cost.get("flops", float("nan"))) / 1e9
-    state, metrics = compiled(state, batch)
-    jax.block_until_ready(metrics)
+
+    def update() -> None:
+        state[0], metrics = compiled(state[0], batch)
+        jax.block_until_ready(metrics)
+    update()
+    return compile_s, gflop, update
+
+
+def seconds_per_update(update: Callable[[], None], repeats: int) -> list[float]:
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        state, metrics = compiled(state, batch)
-        jax.block_until_ready(metrics)
+        update()
         times.append(time.perf_counter() - t0)
-    return compile_s, float(np.median(times)), gflop
+    return times
+
+
+def time_agent(name: str, profile: str, repeats: int) -> tuple[float, float, float]:
+    """(compile seconds, median seconds per update, GFLOP per update)."""
+    compile_s, gflop, update = compiled_update(name, profile)
+    return compile_s, float(np.median(seconds_per_update(update, repeats))), gflop
+
+
+def interleaved(names: list[str], profile: str, repeats: int, rounds: int) -> dict[str, list[float]]:
+    """Per agent, the mean seconds per update of each round; the agents alternate every round."""
+    updates = {name: compiled_update(name, profile)[2] for name in names}
+    out: dict[str, list[float]] = {name: [] for name in names}
+    for _ in range(rounds):
+        for name, update in updates.items():
+            out[name].append(float(np.mean(seconds_per_update(update, repeats))))
+    return out
 
 
 def main() -> None:
@@ -89,9 +115,22 @@ def main() -> None:
     parser.add_argument("--profile", choices=[*PROFILES, "all"], default="all")
     parser.add_argument("--agents", default=",".join(AGENTS))
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--interleave", type=int, metavar="ROUNDS",
+                        help="alternate the agents for ROUNDS rounds (one profile)")
     args = parser.parse_args()
     profiles = list(PROFILES) if args.profile == "all" else [args.profile]
     print(f"jax {jax.__version__}, devices {jax.devices()}")
+    if args.interleave:
+        names = args.agents.split(",")
+        rounds = interleaved(names, profiles[0], args.repeats, args.interleave)
+        first = np.array(rounds[names[0]])
+        print(f"| profile | agent | median ms / update ({args.interleave} rounds) | IQR ms | "
+              f"median of per-round ratios to {names[0]} |\n|---|---|---:|---:|---:|")
+        for name, times in rounds.items():
+            ms = 1e3 * np.array(times)
+            print(f"| {profiles[0]} | {name} | {np.median(ms):.1f} | {np.percentile(ms, 25):.1f}–"
+                  f"{np.percentile(ms, 75):.1f} | {np.median(np.array(times) / first):.3f} |")
+        return
     print("| profile | agent | compile s | ms / update | GFLOP / update | GFLOP/s |")
     print("|---|---|---|---|---|---|")
     for profile in profiles:
