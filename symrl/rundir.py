@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import importlib.metadata
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -153,6 +154,10 @@ def exported_stem(path: Path) -> Path | None:
 def export(run_dir: Path, out_dir: Path, prefix: str) -> Path:
     """Copy a finished run's spec, metrics and demo statistics into `out_dir` as
     <prefix>_<agent>_seed<k>{.csv,_spec.yaml,_demos.json}; returns the stem."""
+    if not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.-]*", prefix):
+        raise DataError(f"--prefix {prefix!r}: expected a file-name part (letters, digits, _ . -)")
+    if Path(out_dir).exists() and not Path(out_dir).is_dir():
+        raise DataError(f"--to {out_dir}: exists and is not a folder")
     record, rows = read_spec(run_dir), read_metrics(run_dir)
     steps, total = rows[-1]["env_steps"], budget(record["spec"])
     if steps < total:

@@ -143,6 +143,12 @@ def test_exported_runs_read_back_like_run_directories_and_unfinished_ones_are_re
     err = capsys.readouterr().err.strip()
     assert err.endswith("unfinished (100 of 200 env steps); export finished runs only")
     assert len(err.splitlines()) == 1 and len(list(results.iterdir())) == 6
+    for bad, message in ((["--to", str(results / "cpu_rsac_seed0.csv"), "--prefix", "cpu"],
+                          "exists and is not a folder"),
+                         (["--to", str(results), "--prefix", "../up"], "expected a file-name part")):
+        assert main(["export", str(tmp_path / "runs"), *bad]) == 2
+        err = capsys.readouterr().err.strip()
+        assert message in err and len(err.splitlines()) == 1
 
 
 def test_runs_whose_specs_differ_beyond_the_seed_are_separate_curves_named_by_the_difference(tmp_path):
