@@ -17,6 +17,9 @@ class TrainedPolicy:
 
     def __init__(self, run_dir: str | Path):
         self.run_dir = Path(run_dir)
+        if rundir.exported_stem(self.run_dir) is not None:
+            raise DataError(f"{self.run_dir}: an exported run keeps no policy; evaluate its run "
+                            "directory instead")
         stored = rundir.read_spec(self.run_dir)
         self.spec: Spec = spec_from_data(stored["spec"], str(self.run_dir / rundir.SPEC_FILE),
                                          name=Path(stored.get("source", "run")).stem)

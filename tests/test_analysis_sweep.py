@@ -138,6 +138,9 @@ def test_exported_runs_read_back_like_run_directories_and_unfinished_ones_are_re
     assert str(curves(exported)) == str(curves(original))
     assert table(exported)[1].split()[-1] == "80.0"               # the demos' length came along
     capsys.readouterr()
+    assert main(["eval", str(results)]) == 2
+    assert "an exported run keeps no policy" in capsys.readouterr().err
+    capsys.readouterr()
     assert main(["export", str(tmp_path / "running" / "seed2"), "--to", str(results),
                  "--prefix", "cpu"]) == 2
     err = capsys.readouterr().err.strip()
