@@ -14,6 +14,7 @@ from symrl.errors import DataError
 
 CONVERGED_EVALS = 3
 SEED_FIELD = "train.seed"
+ABSENT = "–"              # the value shown for a field that a run's record lacks
 METRICS = {"success_rate": "evaluation success rate", "mean_return": "evaluation return",
            "mean_length": "evaluation episode length"}
 
@@ -44,24 +45,29 @@ def expand_run_dirs(paths: Sequence[str]) -> list[Path]:
 def _labels(records: Sequence[dict]) -> list[tuple[str, str]]:
     """(spec file stem, agent) of each run's spec.yaml record.  Runs of one spec and agent whose
     resolved specs differ other than in the seed (a `--set` override) are different curves: the
-    agent's name then carries the differing fields, e.g. sac_state [task.params.force_penalty=0]."""
+    agent's name then carries the differing fields, e.g. sac_state [task.params.force_penalty=0].
+    A field that a record lacks (a run made before the field existed) shows as "–": its value
+    is unknown, so such runs are kept apart rather than pooled."""
     base = [(Path(r.get("source", "run")).stem, r["spec"]["agent"]["name"]) for r in records]
-    flat = [dict(_flatten(r["spec"])) for r in records]
-    for f in flat:
-        f.pop(SEED_FIELD, None)
+    flat = [_leaves(r["spec"]) for r in records]
     labels = []
-    for i, key in enumerate(base):
-        peers = [f for k, f in zip(base, flat) if k == key]
-        differ = sorted(k for k in flat[i] if len({repr(f.get(k)) for f in peers if k in f}) > 1)
-        note = ", ".join(f"{k}={flat[i][k]}" for k in differ)
+    for mine, key in zip(flat, base):
+        peers = [f for f, k in zip(flat, base) if k == key]
+        keys = sorted({k for f in peers for k in f} - {SEED_FIELD})
+        differ = [k for k in keys if len({repr(f.get(k, ABSENT)) for f in peers}) > 1]
+        note = ", ".join(f"{k}={mine.get(k, ABSENT)}" for k in differ)
         labels.append((key[0], f"{key[1]} [{note}]" if note else key[1]))
     return labels
 
 
-def _flatten(tree: Any, prefix: str = "") -> list[tuple[str, Any]]:
-    if isinstance(tree, dict):
-        return [kv for k, v in tree.items() for kv in _flatten(v, f"{prefix}{k}.")]
-    return [(prefix[:-1], tree)]
+def _leaves(tree: Any, prefix: str = "") -> dict[str, Any]:
+    """A nested mapping as {dotted key: leaf value}."""
+    if not isinstance(tree, dict) or not tree:
+        return {prefix: tree}
+    out: dict[str, Any] = {}
+    for key, sub in tree.items():
+        out.update(_leaves(sub, f"{prefix}.{key}" if prefix else str(key)))
+    return out
 
 
 def curves(runs: Sequence[Path], metric: str = "success_rate"

@@ -161,7 +161,12 @@ def test_runs_whose_specs_differ_beyond_the_seed_are_separate_curves_named_by_th
         (run / rundir.SPEC_FILE).write_text(
             f"spec: {{agent: {{name: sac_state}}, task: {{params: {{force_penalty: {penalty}}}}}, "
             f"train: {{seed: {seed}, env_steps: 200}}}}\nsource: specs/square.yaml\n")
+    older = tmp_path / "d"                       # made before the field existed: kept apart
+    fake_run(older, "sac_state", [0, 200], [0.0, 1.0])
+    (older / rundir.SPEC_FILE).write_text("spec: {agent: {name: sac_state}, train: {seed: 2, "
+                                          "env_steps: 200}}\nsource: specs/square.yaml\n")
     data = curves(expand_run_dirs([str(tmp_path)]))
     assert {k: v[-1] for k, v in data.items()} == {
         ("square", "sac_state [task.params.force_penalty=0.0]"): 1,
-        ("square", "sac_state [task.params.force_penalty=0.1]"): 2}
+        ("square", "sac_state [task.params.force_penalty=0.1]"): 2,
+        ("square", "sac_state [task.params.force_penalty=–]"): 1}
