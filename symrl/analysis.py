@@ -48,15 +48,18 @@ def _labels(records: Sequence[dict]) -> list[tuple[str, str]]:
     agent's name then carries the differing fields, e.g. sac_state [task.params.force_penalty=0].
     A field that a record lacks (a run made before the field existed) shows as "–": its value
     is unknown, so such runs are kept apart rather than pooled."""
-    base = [(Path(r.get("source", "run")).stem, r["spec"]["agent"]["name"]) for r in records]
+    labels = [(Path(r.get("source", "run")).stem, r["spec"]["agent"]["name"]) for r in records]
     flat = [_leaves(r["spec"]) for r in records]
-    labels = []
-    for mine, key in zip(flat, base):
-        peers = [f for f, k in zip(flat, base) if k == key]
-        keys = sorted({k for f in peers for k in f} - {SEED_FIELD})
+    groups = defaultdict(list)
+    for i, key in enumerate(labels):
+        groups[key].append(i)
+    for (spec, agent), members in groups.items():
+        peers = [flat[i] for i in members]
+        keys = sorted(set().union(*peers) - {SEED_FIELD})
         differ = [k for k in keys if len({repr(f.get(k, ABSENT)) for f in peers}) > 1]
-        note = ", ".join(f"{k}={mine.get(k, ABSENT)}" for k in differ)
-        labels.append((key[0], f"{key[1]} [{note}]" if note else key[1]))
+        for i in members if differ else ():
+            note = ", ".join(f"{k}={flat[i].get(k, ABSENT)}" for k in differ)
+            labels[i] = (spec, f"{agent} [{note}]")
     return labels
 
 
