@@ -70,16 +70,17 @@ def compiled_update(name: str, profile: str) -> tuple[float, float, Callable[[],
     if name == "sac_obs":   # same number of transitions as the recurrent agents
         recurrent = profile_config(rsac.RSACConfig, profile)
         batch = random_batch(spaces, recurrent.batch_size, recurrent.seq_len)
-    state = [agent.init(jax.random.PRNGKey(0))]
+    state = agent.init(jax.random.PRNGKey(0))
     t0 = time.perf_counter()
-    compiled = agent.update.lower(state[0], batch).compile()
+    compiled = agent.update.lower(state, batch).compile()
     compile_s = time.perf_counter() - t0
     cost = compiled.cost_analysis()
     cost = cost[0] if isinstance(cost, (list, tuple)) else cost
     gflop = float(cost.get("flops", float("nan"))) / 1e9
 
     def update() -> None:
-        state[0], metrics = compiled(state[0], batch)
+        nonlocal state
+        state, metrics = compiled(state, batch)
         jax.block_until_ready(metrics)
     update()
     return compile_s, gflop, update
