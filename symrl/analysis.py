@@ -17,6 +17,7 @@ SEED_FIELD = "train.seed"
 ABSENT = "–"              # the value shown for a field that a run's record lacks
 METRICS = {"success_rate": "evaluation success rate", "mean_return": "evaluation return",
            "mean_length": "evaluation episode length"}
+Curve = tuple[np.ndarray, np.ndarray, np.ndarray, int]   # env steps, mean, std, seeds
 
 
 def expand_run_dirs(paths: Sequence[str]) -> list[Path]:
@@ -73,8 +74,7 @@ def _leaves(tree: Any, prefix: str = "") -> dict[str, Any]:
     return out
 
 
-def curves(runs: Sequence[Path], metric: str = "success_rate"
-           ) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray, int]]:
+def curves(runs: Sequence[Path], metric: str = "success_rate") -> dict[tuple[str, str], Curve]:
     """(spec, agent) → (env steps, mean, std over seeds of `metric`, number of seeds).
 
     Seeds are interpolated onto the union of their evaluation steps.  A finished run keeps its
@@ -97,31 +97,46 @@ def curves(runs: Sequence[Path], metric: str = "success_rate"
     return out
 
 
+def panels(data: dict[tuple[str, str], Curve], one_panel: bool = False
+           ) -> dict[str, list[tuple[str, Curve]]]:
+    """Panel title → its (line label, curve) pairs: a panel per spec with a line per agent, or,
+    with `one_panel`, every (spec, agent) as a line of one untitled panel, for an ablation whose
+    variants are specs (group size, the torque's declaration)."""
+    out: dict[str, list[tuple[str, Curve]]] = defaultdict(list)
+    for (spec, agent), curve in sorted(data.items()):
+        n = curve[3]
+        name = f"{spec}: {agent}" if one_panel else agent
+        out["" if one_panel else spec].append((f"{name} ({n} seed{'s' if n > 1 else ''})", curve))
+    return dict(out)
+
+
 def plot(runs: Sequence[Path], out: Path, title: str | None = None,
-         metric: str = "success_rate") -> Path:
-    """One panel per spec, one line per agent (mean ± std over seeds), as the paper's Fig. 5."""
+         metric: str = "success_rate", one_panel: bool = False) -> Path:
+    """The panels of `panels` side by side (mean ± std over seeds), as the paper's Fig. 5;
+    `title` goes over the whole figure."""
     if metric not in METRICS:
         raise DataError(f"--metric {metric}: expected one of {', '.join(METRICS)}")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    data = curves(runs, metric)
+    layout = panels(curves(runs, metric), one_panel)
     bounded = metric == "success_rate"
-    specs = sorted({spec for spec, _ in data})
-    fig, axes = plt.subplots(1, len(specs), figsize=(5 * len(specs), 3.6), squeeze=False)
-    for ax, spec in zip(axes[0], specs):
-        for (s, agent), (x, mean, std, n) in sorted(data.items()):
-            if s != spec:
-                continue
-            ax.plot(x, mean, label=f"{agent} ({n} seed{'s' if n > 1 else ''})")
+    fig, axes = plt.subplots(1, len(layout), figsize=(5 * len(layout) + 2 * one_panel,
+                                                    3.6 + 0.4 * bool(title)),
+                             squeeze=False)
+    for ax, (panel, lines) in zip(axes[0], layout.items()):
+        for label, (x, mean, std, _) in lines:
+            ax.plot(x, mean, label=label)
             low, high = (np.clip(mean - std, 0, 1), np.clip(mean + std, 0, 1)) if bounded \
                 else (mean - std, mean + std)
             ax.fill_between(x, low, high, alpha=0.2)
-        ax.set(title=title or spec, xlabel="environment steps (phase 2)", ylabel=METRICS[metric])
+        ax.set(title=panel, xlabel="environment steps (phase 2)", ylabel=METRICS[metric])
         if bounded:
             ax.set_ylim(-0.02, 1.02)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
+    if title:
+        fig.suptitle(title, fontsize=11)
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=120)

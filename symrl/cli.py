@@ -133,7 +133,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
 
 def cmd_plot(args: argparse.Namespace) -> int:
     from symrl.analysis import expand_run_dirs, plot
-    print(plot(expand_run_dirs(args.runs), Path(args.out), title=args.title, metric=args.metric))
+    print(plot(expand_run_dirs(args.runs), Path(args.out), title=args.title, metric=args.metric,
+               one_panel=args.one_panel))
     return 0
 
 
@@ -238,7 +239,9 @@ def build_parser() -> argparse.ArgumentParser:
                         description="Plot evaluation success rate against phase-2 environment steps.")
     pl.add_argument("runs", nargs="+", help="run directories, exported runs or folders of either")
     pl.add_argument("-o", "--out", required=True, help="output PNG")
-    pl.add_argument("--title")
+    pl.add_argument("--title", help="a title over the whole figure (each panel is named by its spec)")
+    pl.add_argument("--one-panel", action="store_true",
+                    help="every spec and agent on one plot, for an ablation across specs")
     pl.add_argument("--metric", default="success_rate",
                     help="success_rate (default), mean_return or mean_length")
     tb = sub.add_parser("table", help="converged episode length vs demos (the paper's Table II)",

@@ -8,7 +8,7 @@ import pytest
 
 import fake_plugins  # noqa: F401  (registers the test-only plugins)
 from symrl import rundir
-from symrl.analysis import curves, expand_run_dirs, plot, seed_table, table
+from symrl.analysis import curves, expand_run_dirs, panels, plot, seed_table, table
 from symrl.cli import main
 from symrl.errors import SpecError
 from symrl.sweep import jobs, parse_seeds, run_local, run_ray
@@ -43,10 +43,10 @@ def test_parse_seeds():
         parse_seeds("a-b")
 
 
-def fake_run(path, agent, steps, success, budget=200):
+def fake_run(path, agent, steps, success, budget=200, source="point.yaml"):
     path.mkdir(parents=True)
     (path / rundir.SPEC_FILE).write_text(
-        f"spec: {{agent: {{name: {agent}}}, train: {{env_steps: {budget}}}}}\nsource: point.yaml\n")
+        f"spec: {{agent: {{name: {agent}}}, train: {{env_steps: {budget}}}}}\nsource: {source}\n")
     if steps:
         rundir.write_metrics(path, [{"env_steps": n, "success_rate": s, "mean_length": 10.0}
                                     for n, s in zip(steps, success)])
@@ -62,6 +62,24 @@ def test_a_seed_still_running_drops_out_of_the_mean_and_a_finished_one_holds_its
     steps, mean, std, n = curves(runs)[("point", "rsac")]
     assert list(steps) == [0, 100, 210, 230] and n == 3
     assert mean[1] == 1 / 3 and mean[-1] == 0.75 and std[-1] == 0.25
+
+
+def test_an_ablation_across_specs_can_share_one_panel(tmp_path, capsys):
+    """Group size and the torque's declaration are different specs: by default each spec gets
+    its own panel, and --one-panel draws them as lines of one plot, named by spec and agent."""
+    fake_run(tmp_path / "fxy" / "seed0", "rsac_aug_aux", [0, 200], [0.0, 1.0], source="sq_Fxy.yaml")
+    fake_run(tmp_path / "fxy" / "seed1", "rsac_aug_aux", [0, 200], [0.0, 0.5], source="sq_Fxy.yaml")
+    fake_run(tmp_path / "r4" / "seed0", "rsac_aug_aux", [0, 200], [0.0, 0.0], source="sq_R4.yaml")
+    data = curves(expand_run_dirs([str(tmp_path)]))
+    assert {panel: [label for label, _ in lines] for panel, lines in panels(data).items()} == {
+        "sq_Fxy": ["rsac_aug_aux (2 seeds)"], "sq_R4": ["rsac_aug_aux (1 seed)"]}
+    (only, lines), = panels(data, one_panel=True).items()
+    assert only == "" and [label for label, _ in lines] == [
+        "sq_Fxy: rsac_aug_aux (2 seeds)", "sq_R4: rsac_aug_aux (1 seed)"]
+    assert lines[0][1][1][-1] == 0.75                # the two Fxy seeds' mean at the end
+    out = tmp_path / "ablation.png"
+    assert main(["plot", str(tmp_path), "-o", str(out), "--one-panel", "--title", "group size"]) == 0
+    assert out.read_bytes()[:4] == b"\x89PNG" and capsys.readouterr().out.strip() == str(out)
 
 
 def test_local_sweep_then_plot_table_and_eval(tmp_path, plugin_env, capsys):
