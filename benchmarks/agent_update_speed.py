@@ -2,6 +2,7 @@
 
     XLA_FLAGS=--xla_cpu_multi_thread_eigen=true python benchmarks/agent_update_speed.py
     … [--profile paper|cpu] [--agents rsac,rsac_aug_aux] [--repeats 5] [--interleave ROUNDS]
+    … [--seeds 1,2,4]   (with --interleave: the update vmapped over that many seeds)
 
 Paper: 32 episodes × 200 steps, FxyR4 (|G| = 8), LSTM 128, all copies.  cpu: the shipped `cpu`
 profile's agent parameters (symrl/profiles.py).  Compile time is reported
@@ -59,9 +60,10 @@ def profile_config(config_cls: type, profile: str):
     return config_cls(**{k: v for k, v in PROFILES[profile].items() if k in fields})
 
 
-def compiled_update(name: str, profile: str) -> tuple[float, float, Callable[[], None]]:
+def compiled_update(name: str, profile: str, seeds: int = 1) -> tuple[float, float, Callable[[], None]]:
     """(compile seconds, GFLOP per update from XLA's cost model, a call that makes one update
-    and waits for it), after one warm-up update."""
+    and waits for it), after one warm-up update.  With `seeds` > 1 the update is vmapped over
+    that many independent agents (one process training several seeds at once)."""
     config_cls, factory = AGENTS[name]
     config = profile_config(config_cls, profile)
     spaces = peg_spaces()
@@ -71,8 +73,14 @@ def compiled_update(name: str, profile: str) -> tuple[float, float, Callable[[],
         recurrent = profile_config(rsac.RSACConfig, profile)
         batch = random_batch(spaces, recurrent.batch_size, recurrent.seq_len)
     state = agent.init(jax.random.PRNGKey(0))
+    step = agent.update
+    if seeds > 1:
+        state = jax.vmap(agent.init)(jax.random.split(jax.random.PRNGKey(0), seeds))
+        batch = jax.tree_util.tree_map(lambda *xs: np.stack(xs), *[
+            random_batch(spaces, *np.shape(batch.actions)[:2], seed=k) for k in range(seeds)])
+        step = jax.jit(jax.vmap(agent.update))
     t0 = time.perf_counter()
-    compiled = agent.update.lower(state, batch).compile()
+    compiled = step.lower(state, batch).compile()
     compile_s = time.perf_counter() - t0
     cost = compiled.cost_analysis()
     cost = cost[0] if isinstance(cost, (list, tuple)) else cost
@@ -101,14 +109,20 @@ def time_agent(name: str, profile: str, repeats: int) -> tuple[float, float, flo
     return compile_s, float(np.median(seconds_per_update(update, repeats))), gflop
 
 
-def interleaved(names: list[str], profile: str, repeats: int, rounds: int) -> dict[str, list[float]]:
-    """Per agent, the mean seconds per update of each round; the agents alternate every round."""
-    updates = {name: compiled_update(name, profile)[2] for name in names}
-    out: dict[str, list[float]] = {name: [] for name in names}
+def interleaved(names: list[str], profile: str, repeats: int, rounds: int,
+                seeds: tuple[int, ...] = (1,)) -> dict[str, list[float]]:
+    """Per agent (and number of vmapped seeds), the mean seconds per update of each round; they
+    alternate every round."""
+    updates = {label(name, k): compiled_update(name, profile, k)[2] for name in names for k in seeds}
+    out: dict[str, list[float]] = {key: [] for key in updates}
     for _ in range(rounds):
         for name, update in updates.items():
             out[name].append(float(np.mean(seconds_per_update(update, repeats))))
     return out
+
+
+def label(name: str, seeds: int) -> str:
+    return name if seeds == 1 else f"{name} ×{seeds} seeds"
 
 
 def main() -> None:
@@ -118,15 +132,18 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--interleave", type=int, metavar="ROUNDS",
                         help="alternate the agents for ROUNDS rounds (one profile)")
+    parser.add_argument("--seeds", default="1", help="with --interleave: numbers of seeds to vmap "
+                        "one update over, e.g. 1,2,4 (does one process for several seeds pay?)")
     args = parser.parse_args()
     profiles = list(PROFILES) if args.profile == "all" else [args.profile]
     print(f"jax {jax.__version__}, devices {jax.devices()}")
     if args.interleave:
         names = args.agents.split(",")
-        rounds = interleaved(names, profiles[0], args.repeats, args.interleave)
-        first = np.array(rounds[names[0]])
+        seeds = tuple(int(k) for k in args.seeds.split(","))
+        rounds = interleaved(names, profiles[0], args.repeats, args.interleave, seeds)
+        first = np.array(next(iter(rounds.values())))
         print(f"| profile | agent | median ms / update ({args.interleave} rounds) | IQR ms | "
-              f"median of per-round ratios to {names[0]} |\n|---|---|---:|---:|---:|")
+              f"median of per-round ratios to {next(iter(rounds))} |\n|---|---|---:|---:|---:|")
         for name, times in rounds.items():
             ms = 1e3 * np.array(times)
             print(f"| {profiles[0]} | {name} | {np.median(ms):.1f} | {np.percentile(ms, 25):.1f}–"
