@@ -16,27 +16,24 @@ import argparse
 import numpy as np
 
 from symrl.policy import TrainedPolicy
-from symrl.runner import flat_obs, observation_kind
+from symrl.runner import observation_kind, rollout
 
 
 def trace(run_dir: str, episodes: int, steps: list[int], seed: int = 12345) -> list[str]:
+    """Step t shows the action taken at t and the observation it led to."""
     policy = TrainedPolicy(run_dir)
-    env = policy.task.make_env(seed, observation_kind(policy.spec))
-    slices = policy.task.obs_layout.slices() if observation_kind(policy.spec) != "state" else {}
+    kind = observation_kind(policy.spec)
+    env = policy.task.make_env(seed, kind)
+    slices = policy.task.obs_layout.slices() if kind != "state" else {}
     act, reset = policy.actor()
     lines = []
     for episode in range(episodes):
-        ts = env.reset()
-        reset()
-        obs, action, rows = flat_obs(ts.observation), None, []
-        while not ts.last():
-            action = np.asarray(act(obs, action), np.float32)
-            ts = env.step(action)
-            obs = flat_obs(ts.observation)
-            rows.append((obs, action))
-        lines.append(f"episode {episode}: {len(rows)} steps, reward at the end {ts.reward}")
-        for t in sorted({s if s >= 0 else len(rows) + s for s in steps if -len(rows) <= s < len(rows)}):
-            obs, action = rows[t]
+        result = rollout(env, act, reset)
+        ep, n = result.episode, result.length
+        lines.append(f"episode {episode}: {n} steps, success {result.success}"
+                     + (", diverged" if result.diverged else ""))
+        for t in sorted({s if s >= 0 else n + s for s in steps if -n <= s < n}):
+            obs, action = ep.obs[t + 1], ep.actions[t]
             fields = " ".join(f"{name}={np.round(obs[sl], 3)}" for name, sl in slices.items())
             lines.append(f"  step {t:3d}: {fields or np.round(obs, 3)} action={np.round(action, 2)}")
     return lines
