@@ -144,10 +144,11 @@ def run_file(run: Path, name: str) -> Path:
 
 
 def exported_stem(path: Path) -> Path | None:
-    """The stem of an exported run that `path` names (its stem or its spec), else None."""
+    """The stem of an exported run that `path` names (its stem, or any of its files: the CSV a
+    user sees first, the spec, the demonstrations' statistics), else None."""
     path = Path(path)
-    suffix = EXPORTED_SUFFIXES[SPEC_FILE]
-    stem = path.parent / path.name[:-len(suffix)] if path.name.endswith(suffix) else path
+    suffix = next((s for s in EXPORTED_SUFFIXES.values() if path.name.endswith(s)), "")
+    stem = path.parent / path.name[:len(path.name) - len(suffix)]
     return stem if not stem.is_dir() and run_file(stem, SPEC_FILE).is_file() else None
 
 

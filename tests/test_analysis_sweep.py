@@ -150,7 +150,8 @@ def test_exported_runs_read_back_like_run_directories_and_unfinished_ones_are_re
         f"cpu_rsac_seed{k}{suffix}" for k in (0, 1) for suffix in (".csv", "_demos.json", "_spec.yaml")]
     exported = expand_run_dirs([str(results)])
     assert [p.name for p in exported] == ["cpu_rsac_seed0", "cpu_rsac_seed1"]
-    assert expand_run_dirs([str(results / "cpu_rsac_seed1_spec.yaml")]) == exported[1:]
+    for named in ("cpu_rsac_seed1_spec.yaml", "cpu_rsac_seed1.csv", "cpu_rsac_seed1_demos.json"):
+        assert expand_run_dirs([str(results / named)]) == exported[1:]
     original = expand_run_dirs([str(tmp_path / "runs")])
     assert table(exported) == table(original)
     assert str(curves(exported)) == str(curves(original))
