@@ -145,23 +145,31 @@ def plot(runs: Sequence[Path], out: Path, title: str | None = None,
 
 
 def table(runs: Sequence[Path]) -> list[str]:
-    """The paper's Table II: converged episode length (mean of the last evaluations) vs demos."""
+    """The paper's Table II: converged episode length (mean of the last evaluations) vs demos.
+
+    The last column is each run's mean success over all its evaluations (the area under its
+    learning curve, Fig. 5's sample efficiency), as mean ± std over seeds: agents that all end
+    at 100 % differ there.
+    """
     grouped = defaultdict(list)
     for run, label in zip(runs, _labels([rundir.read_spec(run) for run in runs])):
-        rows = rundir.read_metrics(run)[-CONVERGED_EVALS:]
+        rows = rundir.read_metrics(run)
+        last = rows[-CONVERGED_EVALS:]
         demo_file = rundir.run_file(run, rundir.DEMO_STATS_FILE)
         demo = json.loads(demo_file.read_text()) if demo_file.exists() else None
-        grouped[label].append((np.mean([r["mean_length"] for r in rows]),
-                               np.mean([r["success_rate"] for r in rows]), demo))
+        grouped[label].append((np.mean([r["mean_length"] for r in last]),
+                               np.mean([r["success_rate"] for r in last]), demo,
+                               np.mean([r["success_rate"] for r in rows])))
     w = max([14] + [len(agent) for _, agent in grouped])
     lines = [f"{'spec':22s} {'agent':{w}s} {'seeds':>5s} {'success':>8s} {'converged length':>17s} "
-             f"{'demo length':>12s}"]
+             f"{'demo length':>12s} {'success over all evals':>23s}"]
     for (spec, agent), values in sorted(grouped.items()):
-        lengths = [v[0] for v in values]
+        lengths, areas = [v[0] for v in values], [v[3] for v in values]
         demo = next((v[2] for v in values if v[2]), None)
         demo_text = f"{demo['mean_length']:.1f}" if demo else "-"
         lines.append(f"{spec:22s} {agent:{w}s} {len(values):5d} {np.mean([v[1] for v in values]):8.2f} "
-                     f"{np.mean(lengths):9.1f} ± {np.std(lengths):5.1f} {demo_text:>12s}")
+                     f"{np.mean(lengths):9.1f} ± {np.std(lengths):5.1f} {demo_text:>12s} "
+                     f"{np.mean(areas):16.2f} ± {np.std(areas):4.2f}")
     return lines
 
 

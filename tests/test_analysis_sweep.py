@@ -155,7 +155,10 @@ def test_exported_runs_read_back_like_run_directories_and_unfinished_ones_are_re
     original = expand_run_dirs([str(tmp_path / "runs")])
     assert table(exported) == table(original)
     assert str(curves(exported)) == str(curves(original))
-    assert table(exported)[1].split()[-1] == "80.0"               # the demos' length came along
+    row0 = table(exported)[1].split()    # spec agent seeds success length ± std demos area ± std
+    assert row0[7] == "80.0"                                      # the demos' length came along
+    # success over all evaluations, mean ± std over seeds: (0 + .5 + 1) / 3 and (0 + .5 + .5) / 3
+    assert row0[-3:] == ["0.42", "±", "0.08"]
     capsys.readouterr()
     assert main(["eval", str(results)]) == 2
     assert "an exported run keeps no policy" in capsys.readouterr().err
