@@ -245,7 +245,8 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--metric", default="success_rate",
                     help="success_rate (default), mean_return or mean_length")
     tb = sub.add_parser("table", help="converged episode length vs demos (the paper's Table II)",
-                        description="Mean episode length over the last evaluations, beside the demos'.")
+                        description="Mean episode length over the last evaluations, beside the demos', "
+                                    "and the success over all evaluations (mean ± std over seeds).")
     tb.add_argument("runs", nargs="+", help="run directories, exported runs or folders of either")
     tb.add_argument("--seeds", action="store_true",
                     help="one markdown row per run instead: first ≥ 90 %% success, the end, wall time")
