@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from collections import defaultdict
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, NamedTuple, Sequence
 
 import numpy as np
 
@@ -144,11 +144,23 @@ def plot(runs: Sequence[Path], out: Path, title: str | None = None,
     return out
 
 
+def success_area(rows: Sequence[dict]) -> float:
+    """A run's mean success over all its evaluations: the area under its learning curve, the
+    sample efficiency that a final success of 100 % hides."""
+    return float(np.mean([r["success_rate"] for r in rows]))
+
+
+class _TableEntry(NamedTuple):
+    length: float         # mean episode length over the last evaluations
+    success: float        # mean success over the last evaluations
+    demo: dict | None     # the demonstrations' statistics, where the run kept them
+    area: float           # success_area
+
+
 def table(runs: Sequence[Path]) -> list[str]:
     """The paper's Table II: converged episode length (mean of the last evaluations) vs demos.
 
-    The last column is each run's mean success over all its evaluations (the area under its
-    learning curve, Fig. 5's sample efficiency), as mean ± std over seeds: agents that all end
+    The last column is each run's `success_area`, as mean ± std over seeds: agents that all end
     at 100 % differ there.
     """
     grouped = defaultdict(list)
@@ -157,17 +169,17 @@ def table(runs: Sequence[Path]) -> list[str]:
         last = rows[-CONVERGED_EVALS:]
         demo_file = rundir.run_file(run, rundir.DEMO_STATS_FILE)
         demo = json.loads(demo_file.read_text()) if demo_file.exists() else None
-        grouped[label].append((np.mean([r["mean_length"] for r in last]),
-                               np.mean([r["success_rate"] for r in last]), demo,
-                               np.mean([r["success_rate"] for r in rows])))
+        grouped[label].append(_TableEntry(np.mean([r["mean_length"] for r in last]),
+                                          np.mean([r["success_rate"] for r in last]), demo,
+                                          success_area(rows)))
     w = max([14] + [len(agent) for _, agent in grouped])
     lines = [f"{'spec':22s} {'agent':{w}s} {'seeds':>5s} {'success':>8s} {'converged length':>17s} "
              f"{'demo length':>12s} {'success over all evals':>23s}"]
     for (spec, agent), values in sorted(grouped.items()):
-        lengths, areas = [v[0] for v in values], [v[3] for v in values]
-        demo = next((v[2] for v in values if v[2]), None)
+        lengths, areas = [v.length for v in values], [v.area for v in values]
+        demo = next((v.demo for v in values if v.demo), None)
         demo_text = f"{demo['mean_length']:.1f}" if demo else "-"
-        lines.append(f"{spec:22s} {agent:{w}s} {len(values):5d} {np.mean([v[1] for v in values]):8.2f} "
+        lines.append(f"{spec:22s} {agent:{w}s} {len(values):5d} {np.mean([v.success for v in values]):8.2f} "
                      f"{np.mean(lengths):9.1f} ± {np.std(lengths):5.1f} {demo_text:>12s} "
                      f"{np.mean(areas):16.2f} ± {np.std(areas):4.2f}")
     return lines
@@ -192,7 +204,7 @@ def seed_table(runs: Sequence[Path], threshold: float = 0.9) -> list[str]:
         q = rows[0].get("train/q_mean")
         q_text = q if isinstance(q, str) else f"{q:.2f}"
         last = rows[-1]
-        area = np.mean([r["success_rate"] for r in rows])
+        area = success_area(rows)
         lines.append(f"| {spec} | {agent} | {record['spec']['train']['seed']} | {reached[0]} | "
                      f"{reached[1]} | {last['success_rate']:.0%} | {last['mean_length']:.1f} | "
                      f"{area:.0%} | {q_text} | {last['wall_time_s'] / 60:.1f} min | "
