@@ -6,15 +6,13 @@ One `.npz` file holds every array (read with `allow_pickle=False`) and, as a byt
 appear in the JSON as {"array": i}.  Named tuples (optax states) are stored as tuples; a loader
 that needs the exact Python structure back passes a template (`restructure`).
 
-Writes are atomic: a temporary file in the same folder, fsync, then rename.  A kill at any
-moment leaves either the previous checkpoint or the new one, never half of one.
+Writes are atomic (`atomic_file.save_npz`): a kill at any moment leaves either the previous
+checkpoint or the new one, never half of one.
 """
 
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 import zipfile
 from pathlib import Path
 from typing import Any
@@ -22,6 +20,7 @@ from typing import Any
 import jax
 import numpy as np
 
+from symrl import atomic_file
 from symrl.errors import DataError
 
 TREE_ENTRY = "tree.json"
@@ -32,17 +31,7 @@ def save(path: Path, payload: dict[str, Any]) -> None:
     arrays: dict[str, np.ndarray] = {}
     tree = {"format": FORMAT, "payload": _encode(payload, arrays)}
     arrays[TREE_ENTRY] = np.frombuffer(json.dumps(tree).encode(), dtype=np.uint8)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            np.savez(f, **arrays)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    atomic_file.save_npz(path, arrays)
 
 
 def load(path: Path) -> dict[str, Any]:

@@ -2,7 +2,9 @@
 
 The cache lives under `<runs root>/demos/<task>-<hash of its params>/` and is shared by every
 agent and seed of the same task (as the paper's human demos were).  Generation holds a file
-lock, so a sweep's parallel runs neither race nor duplicate work.
+lock, so a sweep's parallel runs neither race nor duplicate work.  A cache with fewer episodes
+than a generation makes (one killed part-way) is generated again: the expert is seeded per
+episode, so the files it already has come out the same.
 """
 
 from __future__ import annotations
@@ -42,12 +44,12 @@ def demos_for_run(task: Any, spec: Spec, observation: str, runs_root: Path) -> l
         folder.mkdir(parents=True, exist_ok=True)
         with open(folder / ".lock", "w") as lock:
             fcntl.flock(lock, fcntl.LOCK_EX)
-            have = len(list(folder.glob("*.npz")))
-            if have < n:
+            wanted = math.ceil(n * SPARE) + 2
+            if len(list(folder.glob("*.npz"))) < wanted:
                 if task.expert(DEMO_SEED) is None:
                     raise DataError(f"{spec.source}: train.demos: task {spec.task.name!r} has no "
                                     "expert; set train.demos: 0 and train.warmup_steps, or demo_dir")
-                demos.generate_demos(task, math.ceil(n * SPARE) + 2, folder, seed=DEMO_SEED)
+                demos.generate_demos(task, wanted, folder, seed=DEMO_SEED)
     obs_dim = task.state_dim if observation == "state" else task.obs_layout.dim
     loaded = [d for d in demos.load_demos(folder, task.obs_layout.dim, task.action_layout.dim)
               if d.discounts[-1] == 0.0 and d.rewards[-1] > 0.0]

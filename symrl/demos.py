@@ -18,8 +18,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from symrl import atomic_file
 from symrl.errors import DataError
-
 
 
 class Demo(NamedTuple):
@@ -60,7 +60,8 @@ def generate_demos(task: Any, n: int, out_dir: str | Path, seed: int = 0) -> Dem
     """Run the task's expert for n episodes (episode i: env seed and expert seed seed + i).
 
     Every episode is saved, successful or not, so the summary's success count is honest; the
-    runner decides what to load.  The state observation is read from the same simulation.
+    runner decides what to load.  Each file is written atomically, so a kill leaves whole
+    episodes only.  The state observation is read from the same simulation.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -83,9 +84,10 @@ def generate_demos(task: Any, n: int, out_dir: str | Path, seed: int = 0) -> Dem
             discounts.append(ts.discount)
         successes += int(ts.discount == 0.0 and ts.reward > 0.5)
         lengths.append(len(actions))
-        np.savez(out / f"episode_{i:05d}.npz", obs=np.array(obs), state=np.array(states),
-                 actions=np.array(actions), rewards=np.array(rewards, dtype=np.float64),
-                 discounts=np.array(discounts, dtype=np.float64), expert=np.array(True))
+        atomic_file.save_npz(out / f"episode_{i:05d}.npz", {
+            "obs": np.array(obs), "state": np.array(states), "actions": np.array(actions),
+            "rewards": np.array(rewards, dtype=np.float64),
+            "discounts": np.array(discounts, dtype=np.float64), "expert": np.array(True)})
     return DemoSummary(n, successes, tuple(lengths), str(out))
 
 

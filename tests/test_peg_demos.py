@@ -1,12 +1,16 @@
-"""Demonstration files: generation with the peg expert, loading, and clear errors for bad files."""
+"""Demonstration files: generation with the peg expert, loading, the run's cache, and clear
+errors for bad files."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
+from symrl import atomic_file
+from symrl.demo_cache import cache_dir, demos_for_run
 from symrl.demos import generate_demos, load_demos
 from symrl.errors import DataError
+from symrl.spec import build_task, load_spec
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 
 
@@ -37,6 +41,32 @@ def test_truncated_file_is_a_data_error(demo_dir, tmp_path):
     (tmp_path / "episode_00000.npz").write_bytes(raw[: len(raw) // 2])
     with pytest.raises(DataError, match="episode_00000.npz: not a readable"):
         load_demos(tmp_path, 9, 3)
+
+
+def test_a_write_killed_midway_leaves_no_episode_file(demo_dir, tmp_path, monkeypatch):
+    def dies_midway(file, **arrays):
+        file.write(b"PK\x03\x04 half an archive")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(atomic_file.np, "savez", dies_midway)
+    with pytest.raises(KeyboardInterrupt):
+        generate_demos(demo_dir[0], 1, tmp_path, seed=5)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_cache_completes_a_generation_killed_part_way(tmp_path):
+    spec = load_spec("square_FxyR4", overrides=["train.demos=2"])
+    task = build_task(spec)
+    first = demos_for_run(task, spec, "pomdp", tmp_path)
+    files = sorted(cache_dir(spec, tmp_path).glob("*.npz"))
+    assert len(first) == 2 and len(files) == 5          # 2 asked, 15 % and 2 spare
+    for lost in files[3:]:                                # killed after 3 of 5 episodes
+        lost.unlink()
+    again = demos_for_run(task, spec, "pomdp", tmp_path)
+    assert sorted(cache_dir(spec, tmp_path).glob("*.npz")) == files
+    for a, b in zip(first, again):
+        np.testing.assert_array_equal(a.obs, b.obs)
+        np.testing.assert_array_equal(a.actions, b.actions)
 
 
 def test_wrong_shapes_and_keys_are_named(tmp_path):
