@@ -1,28 +1,44 @@
-"""Atomic .npz writes: a temporary file in the same folder, fsync, then rename.
+"""Atomic file writes: a temporary file in the same folder, fsync, then rename.
 
 A kill at any moment leaves either the previous file or the new one, never half of one, so a
-reader (a resumed run, a demonstration cache) never meets a truncated file it made itself.
+reader (a resumed run, a demonstration cache, an export) never meets a truncated file that
+symrl made itself.  The files a run resumes and is exported from are written this way.
 """
 
 from __future__ import annotations
 
 import os
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
+from typing import IO, Iterator
 
 import numpy as np
 
 
-def save_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
-    """Write `arrays` to `path` as an uncompressed .npz, atomically."""
+@contextmanager
+def _replacing(path: Path, mode: str) -> Iterator[IO]:
+    """Yield a file that replaces `path` once the block ends without an exception."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with os.fdopen(fd, "wb") as f:
-            np.savez(f, **arrays)
+        with os.fdopen(fd, mode, **({} if "b" in mode else {"newline": ""})) as f:
+            yield f
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def save_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
+    """Write `arrays` to `path` as an uncompressed .npz, atomically."""
+    with _replacing(path, "wb") as f:
+        np.savez(f, **arrays)
+
+
+def write_text(path: Path, text: str) -> None:
+    """Write `text` to `path` (UTF-8, line endings as given), atomically."""
+    with _replacing(path, "w") as f:
+        f.write(text)

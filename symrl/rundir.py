@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import importlib.metadata
+import io
 import re
 import shutil
 import subprocess
@@ -17,6 +18,7 @@ from typing import Any, Sequence
 
 import yaml
 
+from symrl import atomic_file
 from symrl.errors import DataError
 from symrl.spec import Spec, portable_source, spec_from_data
 
@@ -85,15 +87,15 @@ def prepare(run_dir: Path, spec: Spec) -> bool:
             extension = {"env_steps": budget(stored), "extended_by": provenance()["git_revision"]}
             record["budget_history"] = [*record.get("budget_history", []), extension]
             record["spec"] = resolved
-            spec_path.write_text(yaml.safe_dump(record, sort_keys=False))
+            atomic_file.write_text(spec_path, yaml.safe_dump(record, sort_keys=False))
         elif diff:
             grow = " (a budget may only grow)" if diff == [BUDGET_FIELD] else ""
             raise DataError(f"{run_dir}: made by a different spec (differs at {', '.join(diff[:3])}){grow}; "
                             "use another --run-dir or remove it")
         return (run_dir / CHECKPOINT_FILE).exists()
     run_dir.mkdir(parents=True, exist_ok=True)
-    spec_path.write_text(yaml.safe_dump({"spec": resolved, "source": portable_source(spec.source),
-                                         **provenance()}, sort_keys=False))
+    atomic_file.write_text(spec_path, yaml.safe_dump(
+        {"spec": resolved, "source": portable_source(spec.source), **provenance()}, sort_keys=False))
     return False
 
 
@@ -195,12 +197,11 @@ def write_metrics(run_dir: Path, rows: Sequence[dict[str, Any]]) -> None:
         return
     present = {k for row in rows for k in row}
     fields = [k for k in LEADING_COLUMNS if k in present] + sorted(present - set(LEADING_COLUMNS))
-    tmp = run_dir / f".{METRICS_FILE}.tmp"
-    with open(tmp, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=fields)
-        writer.writeheader()
-        writer.writerows(rows)
-    tmp.replace(run_dir / METRICS_FILE)
+    table = io.StringIO()
+    writer = csv.DictWriter(table, fieldnames=fields)
+    writer.writeheader()
+    writer.writerows(rows)
+    atomic_file.write_text(run_dir / METRICS_FILE, table.getvalue())
 
 
 def read_metrics(run_dir: Path) -> list[dict[str, float]]:

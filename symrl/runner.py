@@ -24,7 +24,7 @@ import jax
 from dm_control.rl.control import PhysicsError
 import numpy as np
 
-from symrl import checkpoint, registry, rundir
+from symrl import atomic_file, checkpoint, registry, rundir
 from symrl.api import Agent, Spaces
 from symrl.buffer import Episode, EpisodeBuffer
 from symrl.demo_cache import demos_for_run
@@ -306,7 +306,7 @@ class Runner:
             for episode in episodes:
                 self.buffer.add(episode)
             lengths = [len(e) for e in episodes]
-            (self.run_dir / rundir.DEMO_STATS_FILE).write_text(json.dumps(
+            atomic_file.write_text(self.run_dir / rundir.DEMO_STATS_FILE, json.dumps(
                 {"count": len(lengths), "mean_length": float(np.mean(lengths)),
                  "std_length": float(np.std(lengths))}))
             log.note(f"phase 1: {len(lengths)} demonstrations, {sum(lengths)} steps")

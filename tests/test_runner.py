@@ -143,6 +143,28 @@ def test_diverging_episodes_are_counted_and_training_goes_on(tmp_path):
     assert np.isfinite(runner.buffer.obs).all()
 
 
+def test_a_kill_while_a_budget_extension_rewrites_the_spec_leaves_the_run_resumable(
+        tmp_path, monkeypatch):
+    """The spec record is replaced whole or not at all: a kill mid-write cannot orphan the run."""
+    from symrl import atomic_file
+    spec = load_spec(spec_file(tmp_path))
+    run_dir = tmp_path / "run"
+    rundir.prepare(run_dir, spec)
+    before = (run_dir / rundir.SPEC_FILE).read_text()
+
+    def killed_after_the_write(fd):
+        raise Killed
+
+    monkeypatch.setattr(atomic_file.os, "fsync", killed_after_the_write)
+    with pytest.raises(Killed):
+        rundir.prepare(run_dir, load_spec(spec_file(tmp_path), ["train.env_steps=400"]))
+    monkeypatch.undo()
+    assert (run_dir / rundir.SPEC_FILE).read_text() == before
+    assert sorted(p.name for p in run_dir.iterdir()) == [rundir.SPEC_FILE]
+    rundir.prepare(run_dir, load_spec(spec_file(tmp_path), ["train.env_steps=400"]))
+    assert [b["env_steps"] for b in rundir.read_spec(run_dir)["budget_history"]] == [300]
+
+
 def test_an_option_added_since_a_run_started_does_not_orphan_it(tmp_path):
     """A run directory written before a new option existed resumes while that option is at its
     default, and is refused when the new spec changes it."""
