@@ -10,6 +10,7 @@ import platform
 import time
 
 import numpy as np
+import report
 
 from symrl.tasks.peg_in_hole import PegInHoleConfig, ShapeConfig, make_task
 
@@ -52,7 +53,7 @@ def main() -> None:
     args = parser.parse_args()
     rows = [f"# Scripted expert ({args.style}), {args.n} episodes per part (seeds 0..{args.n - 1})", "",
             f"Command: `python benchmarks/expert_success.py -n {args.n} --style {args.style}`  ",
-            f"Machine: {platform.processor() or platform.machine()}, {platform.system()}, Python "
+            f"Machine: {report.cpu_model()}, {platform.system()}, Python "
             f"{platform.python_version()}", "",
             "| part | success | mean ± std length | min | max | diverged | wall s |", "|---|---|---|---|---|---|---|"]
     for name, cfg in configs(args.style).items():
@@ -60,10 +61,7 @@ def main() -> None:
         rows.append(f"| {name} | {s}/{args.n} ({100 * s / args.n:.0f} %) | {np.mean(lengths):.1f} ± "
                     f"{np.std(lengths):.1f} | {min(lengths)} | {max(lengths)} | {div} | {wall:.0f} |")
         print(rows[-1], flush=True)
-    text = "\n".join(rows) + "\n"
-    if args.out:
-        with open(args.out, "w") as f:
-            f.write(text)
+    report.write(args.out, rows)
 
 
 if __name__ == "__main__":

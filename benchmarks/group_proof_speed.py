@@ -19,6 +19,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import report
 import sympy as sp
 
 from symrl.groups import FiniteGroup, load_group
@@ -45,13 +46,11 @@ def prove(name_or_path: str) -> tuple[FiniteGroup, float, float]:
 
 
 def header(note: str) -> list[str]:
-    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo")
-                if line.startswith("model name")), platform.processor())
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     return ["# Exact group proofs: seconds per group (one core)", "",
             f"Command: `{shlex.join(['python', *sys.argv])}`  ",
             f"Date: {datetime.date.today().isoformat()}  ",
-            f"Machine: {cpu}, {os.cpu_count()} cores, pinned to one; load average {load} at the "
+            f"Machine: {report.cpu_model()}, {os.cpu_count()} cores, pinned to one; load average {load} at the "
             f"start{'; ' + note if note else ''}  ",
             f"Python {platform.python_version()}, sympy {sp.__version__}  ",
             "CPU s: the proving thread's CPU time (what the 10 s deadline counts); wall s: elapsed "
@@ -77,7 +76,7 @@ def main() -> None:
             rows.append(f"| {label} | {group.order} | {'yes' if group.is_abelian else 'no'} | "
                         f"{cpu:.2f} | {wall:.2f} | {OLD_SECONDS.get(label, '')} |")
             print(rows[-1], flush=True)
-    Path(args.out).write_text("\n".join(rows) + "\n")
+    report.write(args.out, rows)
 
 
 if __name__ == "__main__":

@@ -19,6 +19,7 @@ import platform
 
 import mujoco
 import numpy as np
+import report
 
 from symrl.reps import representation
 from symrl.runner import flat_obs
@@ -94,9 +95,7 @@ def main() -> None:
         cells = " | ".join(f"{e:.1e} ({n})" if n else "–" for e, n in worst.values())
         lines.append(f"| {part} | {load_spec(spec).group.name} | {cells} |")
         print(lines[-1], flush=True)
-    with open(args.out, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    print(args.out)
+    report.write(args.out, lines)
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ import time
 
 import mujoco
 import numpy as np
+import report
 
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import task as tsk
@@ -72,12 +73,10 @@ def main() -> None:
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})   # one core
-    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo")
-                if line.startswith("model name")), platform.processor())
     rows = ["# Peg-in-hole env speed (control steps/s, one core)", "",
             f"Command: `python benchmarks/task_speed.py --episodes {args.episodes} --repeats "
             f"{args.repeats}` (best of the repeats)  ",
-            f"Machine: {cpu}, {os.cpu_count()} cores shared with other jobs, {platform.system()}, "
+            f"Machine: {report.cpu_model()}, {os.cpu_count()} cores shared with other jobs, {platform.system()}, "
             f"Python {platform.python_version()}, MuJoCo {mujoco.__version__}  ",
             "Workload: replayed human-style expert episodes (free motion, contact, sliding, "
             "insertion); 50 substeps of 2 ms per control step.", "",
@@ -93,10 +92,7 @@ def main() -> None:
         rows.append(f"| {part} | {env_r:,.0f} | {raw_r:,.0f} | {env_r / raw_r:.2f} | "
                     f"{raw_r * task.config.n_substeps:,.0f} |")
         print(rows[-1], flush=True)
-    text = "\n".join(rows) + "\n"
-    if args.out:
-        with open(args.out, "w") as f:
-            f.write(text)
+    report.write(args.out, rows)
 
 
 if __name__ == "__main__":
