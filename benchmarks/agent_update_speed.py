@@ -68,16 +68,17 @@ def compiled_update(name: str, profile: str, seeds: int = 1) -> tuple[float, flo
     config = profile_config(config_cls, profile)
     spaces = peg_spaces()
     agent = factory(config, spaces)
-    batch = random_batch(spaces, config.batch_size, config.seq_len)
+    shape = (config.batch_size, config.seq_len)
     if name == "sac_obs":   # same number of transitions as the recurrent agents
         recurrent = profile_config(rsac.RSACConfig, profile)
-        batch = random_batch(spaces, recurrent.batch_size, recurrent.seq_len)
+        shape = (recurrent.batch_size, recurrent.seq_len)
     state = agent.init(jax.random.PRNGKey(0))
+    batch = random_batch(spaces, *shape)
     step = agent.update
     if seeds > 1:
         state = jax.vmap(agent.init)(jax.random.split(jax.random.PRNGKey(0), seeds))
-        batch = jax.tree_util.tree_map(lambda *xs: np.stack(xs), *[
-            random_batch(spaces, *np.shape(batch.actions)[:2], seed=k) for k in range(seeds)])
+        batch = jax.tree_util.tree_map(lambda *xs: np.stack(xs), batch, *[
+            random_batch(spaces, *shape, seed=k) for k in range(1, seeds)])
         step = jax.jit(jax.vmap(agent.update))
     t0 = time.perf_counter()
     compiled = step.lower(state, batch).compile()
