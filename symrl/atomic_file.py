@@ -8,7 +8,7 @@ symrl made itself.  The files a run resumes and is exported from are written thi
 from __future__ import annotations
 
 import os
-import tempfile
+import secrets
 from contextlib import contextmanager
 from pathlib import Path
 from typing import IO, Iterator
@@ -20,15 +20,17 @@ import numpy as np
 def _replacing(path: Path, mode: str) -> Iterator[IO]:
     """Yield a file that replaces `path` once the block ends without an exception."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    # Exclusive creation under a random name: unlike mkstemp's 0600, the file gets the umask's
+    # usual permissions, as a plain write would.
+    tmp = path.parent / f".{path.name}.{secrets.token_hex(6)}.tmp"
     try:
-        with os.fdopen(fd, mode, **({} if "b" in mode else {"newline": ""})) as f:
+        with open(tmp, mode.replace("w", "x"), **({} if "b" in mode else {"newline": ""})) as f:
             yield f
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        tmp.unlink(missing_ok=True)
         raise
 
 

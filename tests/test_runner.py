@@ -165,6 +165,17 @@ def test_a_kill_while_a_budget_extension_rewrites_the_spec_leaves_the_run_resuma
     assert [b["env_steps"] for b in rundir.read_spec(run_dir)["budget_history"]] == [300]
 
 
+def test_run_files_get_the_permissions_a_plain_write_gives(tmp_path):
+    """Atomic writes go through a temporary file; it must not leave them private (0600)."""
+    run_dir = tmp_path / "run"
+    rundir.prepare(run_dir, load_spec(spec_file(tmp_path)))
+    rundir.write_metrics(run_dir, [{"env_steps": 0, "success_rate": 0.0}])
+    plain = tmp_path / "plain.txt"
+    plain.write_text("x")
+    for name in (rundir.SPEC_FILE, rundir.METRICS_FILE):
+        assert (run_dir / name).stat().st_mode == plain.stat().st_mode
+
+
 def test_an_option_added_since_a_run_started_does_not_orphan_it(tmp_path):
     """A run directory written before a new option existed resumes while that option is at its
     default, and is refused when the new spec changes it."""
