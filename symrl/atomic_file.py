@@ -41,6 +41,6 @@ def save_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
 
 
 def write_text(path: Path, text: str) -> None:
-    """Write `text` to `path` (UTF-8, line endings as given), atomically."""
+    """Write `text` to `path` as `Path.write_text` would (line endings as given), atomically."""
     with _replacing(path, "w") as f:
         f.write(text)
