@@ -85,7 +85,7 @@ def main() -> None:
     args = p.parse_args()
     header = " | ".join(f"{lo:.0f}–{hi:.0f} N" if np.isfinite(hi) else f"≥ {lo:.0f} N" for lo, hi in BINS)
     lines = ["# One-step symmetry error by contact force", "",
-             f"Measured {datetime.date.today()} on {platform.machine()} ({platform.processor() or 'cpu'}), "
+             f"Measured {datetime.date.today()} on {platform.machine()} ({report.cpu_model()}), "
              "with `python benchmarks/symmetry_one_step.py`. Worst max |Δobs| (normalised units) "
              "over the group's elements; in brackets, how many states fell in the bin. `–`: none.",
              "", f"| part | group | {header} |", "|---|---|" + "---:|" * len(BINS)]

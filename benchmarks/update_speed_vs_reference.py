@@ -24,6 +24,7 @@ import tempfile  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import agent_update_speed  # noqa: E402
+import report  # noqa: E402
 
 # symrl agent -> the reference harness's name for the same algorithm
 PAIRS = {"rsac": "normal", "rsac_aug_aux": "aug-aux"}
@@ -69,14 +70,13 @@ def main() -> None:
         lines.append(f"| {k} | {started} | {load} | {EQUI} | – | {ours[EQUI]:.0f} | "
                      f"{ours[EQUI] / ref[PAIRS['rsac']]:.2f} of reference RSAC |")
         print("\n".join(lines[-3:]), flush=True)
-    header = [f"Measured {datetime.date.today()} on {platform.machine()}, {os.cpu_count()} cores, "
+    header = [f"Measured {datetime.date.today()} on {platform.machine()} ({report.cpu_model()}), "
+              f"{os.cpu_count()} cores, "
               "one thread each (torch.set_num_threads(1); XLA single-threaded Eigen). Median of "
               f"{args.iters} updates after warm-up; paper batch: 32 × 200-step episodes, FxyR4.",
               "", "    python benchmarks/update_speed_vs_reference.py "
               f"--rounds {args.rounds} --iters {args.iters}", ""]
-    args.out.write_text("\n".join(["# Update time against the reference, side by side", "",
-                                   *header, *lines]) + "\n")
-    print(args.out)
+    report.write(args.out, ["# Update time against the reference, side by side", "", *header, *lines])
 
 
 if __name__ == "__main__":

@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import pytest
 
 import fake_plugins  # noqa: F401  (registers the test-only plugins)
-from symrl import rundir
+from symrl import atomic_file, rundir
 from symrl.errors import DataError
 from symrl.runner import Runner
 from symrl.spec import load_spec
@@ -146,7 +146,6 @@ def test_diverging_episodes_are_counted_and_training_goes_on(tmp_path):
 def test_a_kill_while_a_budget_extension_rewrites_the_spec_leaves_the_run_resumable(
         tmp_path, monkeypatch):
     """The spec record is replaced whole or not at all: a kill mid-write cannot orphan the run."""
-    from symrl import atomic_file
     spec = load_spec(spec_file(tmp_path))
     run_dir = tmp_path / "run"
     rundir.prepare(run_dir, spec)
