@@ -32,8 +32,8 @@ BUDGET_FIELD = "train.env_steps"
 # because a row restored from a checkpoint comes back with its keys sorted.
 LEADING_COLUMNS = ("env_steps", "updates", "episodes", "success_rate", "mean_length", "mean_return",
                    "eval_diverged", "diverged_episodes", "wall_time_s")
-_PACKAGES = ("symrl", "jax", "jaxlib", "dm-haiku", "optax", "rlax", "distrax", "dm-control",
-             "mujoco", "sympy", "numpy")
+_PACKAGES = ("symrl", "jax", "jaxlib", "dm-haiku", "optax", "distrax", "dm-control", "mujoco",
+             "sympy", "numpy")
 
 
 def run_dir_for(spec: Spec, root: str | Path = "runs") -> Path:
