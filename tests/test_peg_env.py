@@ -54,8 +54,9 @@ def test_deterministic_under_seed(tasks, name):
     assert not np.allclose(run(3)[0], run(4)[0])
 
 
-def test_randomised_start_in_bounds(tasks):
-    env = tasks["square"].make_env(11)
+def test_randomised_start_in_bounds():
+    """The `damped` start (the authors' reset is tested in test_peg_dynamics.py)."""
+    env = make_task(PegInHoleConfig(part="square", dynamics="damped")).make_env(11)
     starts = []
     for _ in range(40):
         ts = env.reset()
@@ -66,11 +67,6 @@ def test_randomised_start_in_bounds(tasks):
         assert np.allclose(ts.observation[3:], 0.0, atol=1e-3)   # at rest, sensor tared
     angles = np.arctan2(np.array(starts)[:, 1], np.array(starts)[:, 0])
     assert np.ptp(angles) > np.pi   # all directions, not one quadrant
-
-
-def test_action_capped_by_norm():
-    np.testing.assert_allclose(tsk.effective_action([1, 1, -2]), [2 ** -0.5, 2 ** -0.5, -1])
-    np.testing.assert_allclose(tsk.effective_action([0.3, -0.4, 0.5]), [0.3, -0.4, 0.5])
 
 
 def test_leaving_the_workspace_terminates(tasks):
@@ -97,6 +93,7 @@ def test_time_limit_truncates_with_discount_one():
 def test_force_penalty(tasks):
     env = tasks["square"].make_env(0)
     env.reset()
+    tsk.place_arm(env.physics, np.array([0.05, 0.0, 0.02]))
     rewards = []
     for _ in range(30):   # press down on the plate, far from the hole, ever harder
         ts = env.step(np.array([0.0, 0.0, -1.0]))

@@ -71,7 +71,18 @@ def test_non_planar_group_is_rejected(tasks):
 
 
 def _trajectory(task, seed: int):
-    """(state, action, next observation, contacts) at every control step of one expert episode."""
+    """(state, action, next observation, contacts) at every control step of the first successful
+    expert episode from `seed` on that presses the peg on the plate (the expert often inserts
+    without touching)."""
+    for trial in range(seed, seed + 30):
+        env, out = _expert_episode(task, trial)
+        forces = [np.linalg.norm(o[3:6]) * tsk.FORCE_SCALE_N for _, _, o, _ in out]
+        if max(forces) > 2.0:
+            return env, out
+    raise AssertionError("no contact-rich expert episode in 30 seeds")
+
+
+def _expert_episode(task, seed: int):
     env = task.make_env(seed)
     policy = task.expert(seed)
     m, d = env.physics.model._model, env.physics.data._data

@@ -16,6 +16,10 @@ from symrl.errors import SpecError
 from symrl.tasks.peg_in_hole.safety import SafetyLimits
 
 PartName = Literal["triangle", "square", "pentagon", "hexagon", "round", "custom"]
+# "authors": the arm and the reset of the authors' simulator (an arm that lags its integrating
+# Cartesian target, a reset that lifts the arm with one random action); "damped": symrl's first
+# task (a well-damped arm, the wrist at rest at a random start), kept for its results.
+Dynamics = Literal["authors", "damped"]
 
 
 @dataclass(frozen=True)
@@ -86,6 +90,14 @@ class PegInHoleConfig:
     # "vector" transforms it like a polar vector, as the reference code does (wrong under
     # reflections), for the ablation that measures what that costs.
     torque_kind: Literal["pseudovector", "vector"] = "pseudovector"
+    dynamics: Dynamics = "authors"
+    # The truly partially observable variant (docs/task-variants.md): the hole lies off where
+    # the robot believes it, by an isotropic error of up to `hole_error_m`, and the wrist has
+    # dry friction (hysteresis), so neither the hole nor the wrist's state can be read off one
+    # observation.
+    hidden_state: bool = False
+    hole_error_m: float = field(default=0.03, metadata={"min": 0.0, "max": 0.05})
+    wrist_friction_nm: float = field(default=0.01, metadata={"min": 0.0, "max": 1.0})
 
     def __post_init__(self) -> None:
         if self.clearance_m <= 0:
@@ -121,6 +133,7 @@ class PegInHoleHardwareConfig(PegInHoleConfig):
     max_episode_steps: int = field(default=50, metadata={"min": 1, "max": 100000})
     force_threshold_n: float = field(default=10.0, metadata={"gt": 0.0})
     expert_style: Literal["human", "fast"] = "fast"
+    dynamics: Dynamics = "damped"   # the robot protocol on the authors' dynamics is issue 30
     backend: Literal["mujoco", "ur"] = "mujoco"
     calibration: str | None = None
     step_xy_m: float = field(default=0.01, metadata={"gt": 0.0, "max": 0.05})

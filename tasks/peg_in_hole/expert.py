@@ -40,6 +40,7 @@ class ScriptedExpert:
         self._fast = style == "fast"
         self._gain = tsk.ACTION_STEP_M / np.asarray(step_m, dtype=np.float64)
         self._phase = "approach"
+        self._last_time = np.inf   # simulated time of the last call: it goes back on a reset
 
     def _new_episode(self, start_xy: np.ndarray, hole_radius: float) -> None:
         rng = self._rng
@@ -55,11 +56,13 @@ class ScriptedExpert:
 
     def __call__(self, env: dm_env.Environment) -> np.ndarray:
         physics = env.physics
-        end = physics.site_pos("peg_end")
+        hole = physics.hole_pos()   # privileged: where the hole really is
+        end = physics.site_pos("peg_end") - hole
         force, _ = physics.wrench_hole()
-        target = physics.data.ctrl[:3]
-        if physics.data.time < 1e-9:
+        target = physics.data.ctrl[:3] - hole
+        if physics.data.time <= self._last_time:   # a reset (the start need not be at t = 0)
             self._new_episode(end[:2], self._hole_radius)
+        self._last_time = physics.data.time
         if self._rng.uniform() < self._pause:
             return np.zeros(3)
         touching = physics.data.ncon > 0   # privileged: MuJoCo's active contacts

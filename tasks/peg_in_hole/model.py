@@ -35,6 +35,7 @@ WRIST_K_N_PER_M = 4000.0             # reference: five 800 N/m springs
 WRIST_C_NS_PER_M = 62.5              # reference: five 12.5 N·s/m dampers
 WRIST_BEND_K_NM_PER_RAD = 0.64       # reference: 2·k·r², r = 2 cm
 WRIST_BEND_C_NMS_PER_RAD = 0.01      # reference: 2·c·r²
+WRIST_PRELOAD_N = 5.8               # reference: the adapter pressed onto the flange
 WRIST_MASS_KG = 0.01                 # the adapter
 FT_MASS_KG = 1e-6                    # dummy F/T body
 PEG_MASS_KG = 0.1
@@ -45,6 +46,13 @@ FRICTION = (1.0, 0.005, 0.0001)
 FLANGE_JOINTS = ("flange_x", "flange_y", "flange_z")
 WRIST_SLIDES = ("wrist_x", "wrist_y", "wrist_z")
 WRIST_BALL = "wrist_ball"
+# The authors' arm: the tip's response to a step of its Cartesian target, measured on their
+# simulator (docs/task-variants.md), is second order; fitted ω_n 14.8 rad/s, ζ 0.54 along x and
+# 9.7 rad/s, ζ 0.28 along y (overshoot 11 % and 37 %), 12.7 rad/s, ζ 0.44 along z.  The planar
+# servo takes the joint x/y fit, so the arm stays isotropic: about 43 % of a step arrives within
+# it, the tip overshoots by 26 % two steps later.  (ω_n, ζ) per axis; gains = M ω², 2 ζ ω M.
+AUTHORS_ARM_XY = (11.0, 0.39)
+AUTHORS_ARM_Z = (12.7, 0.44)
 
 
 @dataclass(frozen=True)
@@ -125,10 +133,13 @@ def build_mjcf(config: PegInHoleConfig, geo: Geometry) -> mjcf.RootElement:
     depth = config.hole_depth_m
     wb.add("geom", name="hole_bottom", type="plane", size=(0.3, 0.3, 0.01), pos=(0, 0, -depth),
            material="grid")
+    # The plate is a mocap body, so where the hole really lies is part of the simulation state
+    # (the hidden-state variant puts it off the frame the robot believes in).
+    plate = wb.add("body", name="hole", mocap=True, pos=(0, 0, 0))
     for i, piece in enumerate(geo.plate_pieces):
         root.asset.add("mesh", name=f"plate_{i}", vertex=_prism(piece, -depth, 0.0))
-        wb.add("geom", name=f"plate_{i}", type="mesh", mesh=f"plate_{i}", material="plate")
-    wb.add("site", name="hole", pos=(0, 0, 0), size=(0.002,), rgba=(0, 1, 0, 0.5))
+        plate.add("geom", name=f"plate_{i}", type="mesh", mesh=f"plate_{i}", material="plate")
+    plate.add("site", name="hole", pos=(0, 0, 0), size=(0.002,), rgba=(0, 1, 0, 0.5))
 
     length = config.peg_length_m
     peg_end_below_flange = FLANGE_TO_PIVOT_M + PIVOT_TO_PEG_TOP_M + length
@@ -147,8 +158,15 @@ def build_mjcf(config: PegInHoleConfig, geo: Geometry) -> mjcf.RootElement:
     for name, axis in zip(WRIST_SLIDES, np.eye(3)):
         wrist.add("joint", name=name, type="slide", axis=axis, stiffness=WRIST_K_N_PER_M,
                   damping=WRIST_C_NS_PER_M)
+    if config.dynamics == "authors":
+        # The authors' adapter rests on the flange with a preload (reference-facts §1.3): the
+        # wrist cannot compress, and extends only once a pull exceeds the preload.
+        wrist_z = wrist.find("joint", "wrist_z")
+        wrist_z.range, wrist_z.limited = (-0.05, 0.0), True
+        wrist_z.springref = WRIST_PRELOAD_N / WRIST_K_N_PER_M
     wrist.add("joint", name=WRIST_BALL, type="ball", stiffness=WRIST_BEND_K_NM_PER_RAD,
-              damping=WRIST_BEND_C_NMS_PER_RAD)
+              damping=WRIST_BEND_C_NMS_PER_RAD,
+              frictionloss=config.wrist_friction_nm if config.hidden_state else 0.0)
     wrist.add("geom", name="adapter", type="sphere", size=(0.008,), contype=0, conaffinity=0,
               rgba=(0.2, 0.2, 0.2, 1), mass=0)
 
@@ -166,12 +184,20 @@ def build_mjcf(config: PegInHoleConfig, geo: Geometry) -> mjcf.RootElement:
         peg.add("geom", name=f"peg_{i}", type="mesh", mesh=f"peg_{i}", material="peg", mass=0)
     peg.add("site", name="peg_end", pos=(0, 0, -length), size=(0.002,), rgba=(1, 0, 0, 1))
 
-    for name in FLANGE_JOINTS:
-        root.actuator.add("position", name=name, joint=name, kp=SERVO_KP_N_PER_M,
-                          kv=SERVO_KV_NS_PER_M)
+    for name, (kp, kv) in zip(FLANGE_JOINTS, servo_gains(config.dynamics)):
+        root.actuator.add("position", name=name, joint=name, kp=kp, kv=kv)
     root.sensor.add("force", name="ft_force", site="ft")
     root.sensor.add("torque", name="ft_torque", site="ft")
     return root
+
+
+def servo_gains(dynamics: str) -> list[tuple[float, float]]:
+    """(kp, kv) of the flange's x, y and z servos for the configured arm."""
+    if dynamics == "damped":
+        return [(SERVO_KP_N_PER_M, SERVO_KV_NS_PER_M)] * 3
+    gains = [(FLANGE_MASS_KG * w * w, 2.0 * zeta * w * FLANGE_MASS_KG) for w, zeta in
+             (AUTHORS_ARM_XY, AUTHORS_ARM_Z)]
+    return [gains[0], gains[0], gains[1]]
 
 
 def add_flange_ft_sensor(root: mjcf.RootElement, filter_state_size: int) -> None:

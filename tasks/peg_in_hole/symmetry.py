@@ -1,7 +1,7 @@
 """The action of a planar orthogonal map g on the full physical state of the peg-in-hole model.
 
 With G = diag(g, 1) acting on 3-D space: slide-joint triples (positions, velocities, warm-start
-accelerations) and the servo targets are polar vectors (v → G v); the wrist's ball joint turns
+accelerations), the servo targets and the hole's true position are polar vectors (v → G v); the wrist's ball joint turns
 by conjugation (R → G R Gᵀ, i.e. quaternion (w, u) → (w, det(G)·G u)); its angular velocity and
 angular warm-start acceleration are pseudovectors (ω → det(G)·G ω).  A model with the F/T
 filter's state in `userdata` (the hardware profile) has it moved as well: its forces are vectors,
@@ -42,6 +42,7 @@ def transform_physics_state(physics, g: np.ndarray) -> None:
     d.qvel[v:v + 3] = det * big @ d.qvel[v:v + 3]
     d.qacc_warmstart[v:v + 3] = det * big @ d.qacc_warmstart[v:v + 3]
     d.ctrl[:3] = big @ d.ctrl[:3]   # the flange target (x, y, z)
+    d.mocap_pos[:] = d.mocap_pos @ big.T   # where the hole really is (hidden-state variant)
     if m.nuserdata:
         ft_filter.transform_state(d.userdata, big, det)
     physics.forward()

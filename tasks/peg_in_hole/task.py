@@ -1,15 +1,23 @@
 """The POMDP: a dm_control `base.Task` on the model, wrapped in a `control.Environment`.
 
-Observation ("pomdp", 9-D, hole frame): arm-tip position / 0.15 m, F/T force / 50 N (tared for
-the peg's weight), F/T torque about the sensor site / 5 N·m.  Force and torque are measured in
-the site frame and rotated into the hole frame with f_hole = R f_site, τ_hole = R τ_site
-(R = site orientation in the hole frame; the reference code used Rᵀ, which is wrong).
+Observation ("pomdp", 9-D, the hole frame the robot believes in): arm-tip position / 0.15 m, F/T
+force / 50 N (tared for the peg's weight), F/T torque about the sensor site / 5 N·m.  Force and
+torque are measured in the site frame and rotated into the hole frame with f_hole = R f_site,
+τ_hole = R τ_site (R = site orientation in the hole frame; the reference code used Rᵀ, which is
+wrong).
 
-Observation ("state", 9-D): peg-end position in the hole frame / 0.15 m, then the first two
-columns of the peg's rotation matrix in the hole frame (6 numbers, a continuous orientation code).
+Observation ("state", 9-D): peg-end position relative to the true hole / 0.15 m, then the first
+two columns of the peg's rotation matrix in the hole frame (6 numbers, a continuous orientation
+code).
 
-Action: (δx, δy, δz) ∈ [-1, 1]³.  The planar part is capped by its norm (a_xy / max(1, |a_xy|)),
-so the set of effective actions is rotation invariant; the flange target moves 1 cm per unit.
+Action: (δx, δy, δz) ∈ [-1, 1]³; the flange target integrates 1 cm per unit.  The `authors`
+dynamics cap the whole 3-D step by its norm, as the authors' IK controller does; `damped` caps
+the planar part only.  Either set of effective actions is rotation invariant.
+
+Start: `authors` puts the arm at rest over the hole axis, then runs the authors' reset, 5 control
+steps of one random action with δz ≥ 0 (drawn rotation invariant), which leaves the arm moving
+and the wrist swinging; `damped` places the tip uniformly in a 5 cm disk, 5-12 cm up, at rest.
+`hidden_state` also moves the hole off the believed frame (uniform in a disk of `hole_error_m`).
 
 Reward: 1 on the step the peg is inserted, minus `force_penalty` on any step with
 |f_z| ≥ `force_threshold_n`.  Inserted: the peg end is at least `insertion_depth_m` (30 mm)
@@ -40,6 +48,9 @@ ACTION_STEP_M = 0.01
 WORKSPACE_RADIUS_M = 0.15
 START_RADIUS_M = 0.05
 START_LIFT_M = (0.05, 0.12)
+REST_HEIGHT_M = 0.03          # the authors' arm at rest: peg end 28.5-34.5 mm above the plate
+TOOL_OFFSET_M = 0.0017       # the authors' peg end hangs this far off the arm tip, at rest
+RESET_STEPS = 5               # the authors' reset: this many steps of one random action
 OBS_DIM = 9
 STATE_DIM = 9
 ACTION_DIM = 3
@@ -53,6 +64,14 @@ class Physics(mjcf.Physics):
 
     def site_rot(self, name: str) -> np.ndarray:
         return self.named.data.site_xmat[name].reshape(3, 3).copy()
+
+    def hole_pos(self) -> np.ndarray:
+        """Where the hole really is, in the frame the robot believes in (its observation frame)."""
+        return self.named.data.mocap_pos["hole"].copy()
+
+    def site_in_hole(self, name: str) -> np.ndarray:
+        """A site's position relative to the true hole (privileged)."""
+        return self.site_pos(name) - self.hole_pos()
 
     def wrench_hole(self) -> tuple[np.ndarray, np.ndarray]:
         """(force N, torque N·m) at the F/T site, in the hole (= world) frame, weight tared."""
@@ -81,12 +100,27 @@ class PegInHole(base.Task):
 
     # --- dm_control hooks -------------------------------------------------------------------
     def initialize_episode(self, physics: Physics) -> None:
-        """Arm tip uniform in a 5 cm disk (rotation invariant), peg end 5-12 cm above the plate."""
-        place_arm(physics, random_start(self.random, START_RADIUS_M, START_LIFT_M))
+        """The start of the configured dynamics (module docstring); rotation invariant."""
+        config = self._config
+        hole_xy = random_in_disk(self.random, config.hole_error_m if config.hidden_state else 0.0)
+        if config.dynamics == "authors":
+            hole_xy = hole_xy + random_on_circle(self.random, TOOL_OFFSET_M)
+            place_arm(physics, np.array([0.0, 0.0, REST_HEIGHT_M]))
+            physics.named.data.mocap_pos["hole"][:2] = hole_xy
+            lift = random_lift(self.random)
+            for _ in range(RESET_STEPS):
+                self.before_step(lift, physics)
+                for _ in range(config.n_substeps):
+                    physics.step()
+        else:
+            place_arm(physics, random_start(self.random, START_RADIUS_M, START_LIFT_M))
+            physics.named.data.mocap_pos["hole"][:2] = hole_xy
+        physics.forward()
         self.last_observation = self.get_observation(physics)
 
     def before_step(self, action: np.ndarray, physics: Physics) -> None:
-        physics.data.ctrl[:] = physics.data.ctrl + ACTION_STEP_M * effective_action(action)
+        step = ACTION_STEP_M * effective_action(action, self._config.dynamics)
+        physics.data.ctrl[:] = physics.data.ctrl + step
 
     def after_step(self, physics: Physics) -> None:
         physics.forward()   # sensors (acceleration stage) for the state reached
@@ -116,7 +150,8 @@ class PegInHole(base.Task):
 
     # --- task predicates ----------------------------------------------------------------------
     def is_inserted(self, physics: Physics) -> bool:
-        return in_hole(physics.site_pos("peg_end"), self._config.insertion_depth_m, self._hole_inradius)
+        return in_hole(physics.site_in_hole("peg_end"), self._config.insertion_depth_m,
+                       self._hole_inradius)
 
     @staticmethod
     def left_workspace(physics: Physics) -> bool:
@@ -124,14 +159,34 @@ class PegInHole(base.Task):
         return bool(np.hypot(tip[0], tip[1]) >= WORKSPACE_RADIUS_M)
 
 
+def random_in_disk(random: np.random.RandomState, radius_m: float) -> np.ndarray:
+    """A point uniform in the disk of `radius_m` about the origin (rotation invariant)."""
+    r = radius_m * np.sqrt(random.uniform())
+    theta = random.uniform(0.0, 2.0 * np.pi)
+    return np.array([r * np.cos(theta), r * np.sin(theta)])
+
+
+def random_on_circle(random: np.random.RandomState, radius_m: float) -> np.ndarray:
+    """A point at `radius_m` from the origin in a uniformly random direction."""
+    theta = random.uniform(0.0, 2.0 * np.pi)
+    return radius_m * np.array([np.cos(theta), np.sin(theta)])
+
+
 def random_start(random: np.random.RandomState, radius_m: float,
                  height_m: tuple[float, float]) -> np.ndarray:
     """An arm-tip start uniform in a disk about the hole axis (rotation invariant), at a height
     uniform in `height_m`."""
-    r = radius_m * np.sqrt(random.uniform())
-    theta = random.uniform(0.0, 2.0 * np.pi)
-    lift = random.uniform(*height_m)
-    return np.array([r * np.cos(theta), r * np.sin(theta), lift])
+    xy = random_in_disk(random, radius_m)
+    return np.array([*xy, random.uniform(*height_m)])
+
+
+def random_lift(random: np.random.RandomState) -> np.ndarray:
+    """The authors' reset action, U[-1, 1]³ with δz clipped to ≥ 0, turned by a uniform random
+    angle about z: the same spread of |δxy| and δz, but no preferred direction in the plane."""
+    a = random.uniform(-1.0, 1.0, 3)
+    a[2] = max(a[2], 0.0)
+    c, s = np.cos(angle := random.uniform(0.0, 2.0 * np.pi)), np.sin(angle)
+    return np.array([c * a[0] - s * a[1], s * a[0] + c * a[1], a[2]])
 
 
 def place_arm(physics: Physics, tip: np.ndarray) -> None:
@@ -139,8 +194,12 @@ def place_arm(physics: Physics, tip: np.ndarray) -> None:
     hanging = mdl.WRIST_MASS_KG + mdl.FT_MASS_KG + mdl.PEG_MASS_KG
     with physics.reset_context():
         physics.named.data.qpos[list(mdl.FLANGE_JOINTS)] = tip
-        # Start the wrist at its static sag so the first observation is at rest.
-        physics.named.data.qpos["wrist_z"] = hanging * physics.model.opt.gravity[2] / mdl.WRIST_K_N_PER_M
+        # Start the wrist at its static sag (none against a preloaded stop), so the first
+        # observation is at rest.
+        sag = hanging * physics.model.opt.gravity[2] / mdl.WRIST_K_N_PER_M
+        physics.named.data.qpos["wrist_z"] = sag + physics.named.model.qpos_spring["wrist_z"][0]
+        if physics.named.model.jnt_limited["wrist_z"]:
+            physics.named.data.qpos["wrist_z"] = min(physics.named.data.qpos["wrist_z"][0], 0.0)
         physics.data.ctrl[:] = tip
 
 
@@ -149,10 +208,12 @@ def in_hole(point: np.ndarray, depth_m: float, inradius_m: float) -> bool:
     return bool(point[2] <= -depth_m and np.hypot(point[0], point[1]) <= inradius_m)
 
 
-def effective_action(action: np.ndarray) -> np.ndarray:
-    """Clip to [-1, 1]³, then cap the planar part by its norm (rotation-invariant action set)."""
+def effective_action(action: np.ndarray, dynamics: str) -> np.ndarray:
+    """Clip to [-1, 1]³, then cap by the norm (rotation-invariant action sets): the whole step
+    for the `authors` dynamics (their IK controller's norm clip), the planar part for `damped`."""
     a = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
-    a[:2] = a[:2] / max(1.0, float(np.hypot(a[0], a[1])))
+    capped = a if dynamics == "authors" else a[:2]
+    capped /= max(1.0, float(np.linalg.norm(capped)))
     return a
 
 
@@ -167,7 +228,7 @@ def scaled_observation(tip: np.ndarray, force: np.ndarray, torque: np.ndarray) -
 
 def state_observation(physics: Physics) -> np.ndarray:
     rot = physics.site_rot("peg_end")
-    return np.concatenate([physics.site_pos("peg_end") / POSITION_SCALE_M, rot[:, 0], rot[:, 1]])
+    return np.concatenate([physics.site_in_hole("peg_end") / POSITION_SCALE_M, rot[:, 0], rot[:, 1]])
 
 
 class PegInHoleEnv(control.Environment):
@@ -181,8 +242,12 @@ class PegInHoleEnv(control.Environment):
         self.divergences = 0
 
     def reset(self) -> dm_env.TimeStep:
+        """dm_control's reset ends with a forward pass with the actuators off, harmless at rest;
+        the authors' reset leaves the arm moving, so recompute with them on, as every step does."""
         self.diverged = False
-        return super().reset()
+        super().reset()
+        self.physics.forward()
+        return dm_env.restart(self.task.get_observation(self.physics))
 
     def state_observation(self) -> np.ndarray:
         """The privileged 9-D state observation of the current physics state (for demos)."""
