@@ -5,6 +5,10 @@ enormous exact computation (a sum of six square roots to the 16th power, expande
 call cannot be interrupted by a cooperative check, so this arms the process's virtual (user CPU)
 timer and turns its signal into a SymrlError: the answer is one line, never a hang.  It works on
 the main thread only (where the CLI runs); elsewhere, and inside an outer limit, it only yields.
+
+The timer keeps firing after the limit: an exception raised while Python runs a weakref callback
+or a __del__ (sympy's caches run many) is reported as unraisable and lost, and with a one-shot
+timer the computation would then go on to the end (minutes).
 """
 
 from __future__ import annotations
@@ -15,6 +19,8 @@ from contextlib import contextmanager
 from typing import Callable, Iterator
 
 from symrl.errors import SymrlError
+
+RETRY_SECONDS = 0.05    # CPU time between further signals, should one be lost
 
 
 @contextmanager
@@ -29,7 +35,7 @@ def cpu_limit(seconds: float, error: Callable[[], SymrlError]) -> Iterator[None]
         raise error()
 
     previous = signal.signal(signal.SIGVTALRM, stop)
-    signal.setitimer(signal.ITIMER_VIRTUAL, seconds)
+    signal.setitimer(signal.ITIMER_VIRTUAL, seconds, RETRY_SECONDS)
     try:
         yield
     finally:
