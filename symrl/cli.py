@@ -212,7 +212,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--seed", type=int, help="shorthand for --set train.seed=N")
     run.add_argument("--runs-root", default="runs", help="where run directories go (default runs/)")
     run.add_argument("--run-dir", help="an explicit run directory instead of runs/<spec>/<agent>/seed<k>")
-    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.add_argument("--quiet", action="store_true",
+                     help="print nothing while training: no progress bar, no progress lines")
     demos = sub.add_parser("demos", help="generate expert demonstrations",
                            description="Run the task's scripted expert and write one .npz per episode.")
     _spec_args(demos)

@@ -1,7 +1,13 @@
-"""What a run tells its user: a progress bar on a terminal, TensorBoard events, one line per eval."""
+"""What a run tells its user: a progress bar on a terminal, plain lines in a log, TensorBoard.
+
+On a terminal the bar shows progress and each evaluation prints a line under it.  Without one
+(`symrl run ... > run.log 2>&1`, a batch job, CI) there is no bar, so phase 1 also prints a line
+at each tenth: a log then tells a working run from a stuck one.  `quiet` silences both.
+"""
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -10,18 +16,34 @@ from tqdm import tqdm
 
 from symrl.spec import Spec
 
+PHASE1_LINES = 10     # without a bar, phase 1 prints a line at each tenth of its updates
+
+
+def next_phase1_line(done: int, total: int) -> int:
+    """The first update count after `done` that reaches phase 1's next tenth: the runner stops
+    there, so that every tenth gets its line even when checkpoints are further apart."""
+    return -(-(done * PHASE1_LINES // total + 1) * total // PHASE1_LINES)
+
+
+def wants_bar() -> bool:
+    """A bar only redraws on a terminal; in a file or CI log it is noise."""
+    return sys.stderr.isatty() and not os.environ.get("CI")
+
 
 class RunLogger:
-    """Progress (steps/s, phase, last success rate) and namespaced TensorBoard scalars."""
+    """Progress (steps/s, phase, last success rate), one line per evaluation, and namespaced
+    TensorBoard scalars."""
 
     def __init__(self, run_dir: Path, spec: Spec, env_steps: int, quiet: bool):
         from tensorboardX import SummaryWriter  # heavy import: only when a run starts
         self.quiet = quiet
+        self.lines_only = not quiet and not wants_bar()
         self.writer = SummaryWriter(str(run_dir / "tb"))
         self.bar = tqdm(total=spec.train.env_steps, initial=min(env_steps, spec.train.env_steps),
-                        desc=f"{spec.name}/{spec.agent.name}", unit="step", disable=quiet,
-                        dynamic_ncols=True)
+                        desc=f"{spec.name}/{spec.agent.name}", unit="step",
+                        disable=quiet or self.lines_only, dynamic_ncols=True)
         self.success = float("nan")
+        self.phase1_tenths = 0
 
     def __enter__(self) -> "RunLogger":
         return self
@@ -39,9 +61,14 @@ class RunLogger:
             if isinstance(value, (int, float)):
                 self.writer.add_scalar(key if "/" in key else f"{prefix}/{key}", value, step)
 
-    def phase1(self, done: int, total: int, metrics: dict[str, float]) -> None:
+    def phase1(self, done: int, total: int, metrics: dict[str, float], wall_time_s: float) -> None:
         self.bar.set_postfix_str(f"phase 1: {done}/{total} updates")
         self._scalars("phase1", metrics, done)
+        tenths = done * PHASE1_LINES // total
+        if self.lines_only and tenths > self.phase1_tenths:
+            self.note(f"phase 1: {done}/{total} updates ({100 * tenths // PHASE1_LINES} %), "
+                      f"{wall_time_s:.0f} s")
+        self.phase1_tenths = tenths
 
     def episode(self, counters: Any, result: Any, metrics: dict[str, float]) -> None:
         self.bar.update(min(counters.env_steps, self.bar.total) - self.bar.n)
@@ -54,5 +81,6 @@ class RunLogger:
         self._scalars("eval", {k: v for k, v in row.items() if not k.startswith("train/")},
                       int(row["env_steps"]))
         self.writer.flush()
-        self.note(f"eval @ {row['env_steps']} steps: success {row['success_rate']:.2f}, "
-                  f"length {row['mean_length']:.1f}, return {row['mean_return']:.2f}")
+        self.note(f"eval @ {row['env_steps']} env steps: success {row['success_rate']:.2f}, "
+                  f"length {row['mean_length']:.1f}, return {row['mean_return']:.2f}, "
+                  f"{row['wall_time_s']:.0f} s")

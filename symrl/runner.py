@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import sys
 import time
 from dataclasses import dataclass, field
@@ -31,7 +30,7 @@ from symrl.demo_cache import demos_for_run
 from symrl.errors import DataError, SymrlError
 from symrl.groups import load_group
 from symrl.reps import Layout
-from symrl.runlog import RunLogger
+from symrl.runlog import RunLogger, next_phase1_line
 from symrl.spec import Spec, build_task
 from symrl.timing import Stopwatch
 
@@ -172,7 +171,7 @@ class Runner:
         self.spec = spec
         self.runs_root = Path(runs_root)
         self.run_dir = Path(run_dir) if run_dir else rundir.run_dir_for(spec, runs_root)
-        self.quiet = quiet or bool(os.environ.get("CI")) or not sys.stderr.isatty()
+        self.quiet = quiet
         self.on_checkpoint = on_checkpoint
         self.task, self.spaces, self.agent = build(spec)
         self.observation = observation_kind(spec)
@@ -284,14 +283,17 @@ class Runner:
         if c.episodes == 0 and c.phase1_updates == 0 and len(self.buffer) == 0:
             self._fill_initial(log)
         target = math.ceil(self._phase1_target())
-        while c.phase1_updates < target:
-            n = min(train.checkpoint_every, target - c.phase1_updates)
+        while c.phase1_updates < target:   # stop at each checkpoint and at each tenth (its line)
+            every = train.checkpoint_every
+            next_save = min((c.phase1_updates // every + 1) * every, target)
+            stop = min(next_save, next_phase1_line(c.phase1_updates, target))
             started = time.perf_counter()
-            self.update(n, "phase1")
-            c.phase1_updates += n
+            self.update(stop - c.phase1_updates, "phase1")
+            c.phase1_updates = stop
             c.wall_time_s += time.perf_counter() - started
-            log.phase1(c.phase1_updates, target, self.last_metrics)
-            self.save()
+            log.phase1(c.phase1_updates, target, self.last_metrics, c.wall_time_s)
+            if stop == next_save:
+                self.save()
 
     def _phase1_target(self) -> float:
         expert_steps = int(self.buffer.lengths[: len(self.buffer)][self.buffer.expert[: len(self.buffer)]].sum())

@@ -57,6 +57,10 @@ class PointEnv(dm_env.Environment):
             return dm_env.truncation(0.0, self._obs())
         return dm_env.transition(0.0, self._obs())
 
+    def state_observation(self) -> np.ndarray:
+        """The privileged state that demonstrations record: here the observation itself."""
+        return self._obs()
+
     def observation_spec(self):
         return specs.Array((3,), np.float32, "observation")
 
