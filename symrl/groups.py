@@ -21,7 +21,7 @@ import functools
 import math
 import re
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from importlib import resources
 from pathlib import Path
@@ -453,6 +453,30 @@ def shipped_group_dir() -> Path:
 
 def shipped_group_names() -> list[str]:
     return sorted(p.stem for p in shipped_group_dir().glob("*.yaml"))
+
+
+def named(group: FiniteGroup) -> FiniteGroup:
+    """The group under the name `symrl groups` would give it: the shipped group with exactly
+    these elements when there is one ('FxyR4' reads better than generators), else a plane
+    group's kind and order (`plane_name`).  Groups of other dimensions keep their name."""
+    keys = lambda g: sorted(np.round(g.matrices, _KEY_DECIMALS).reshape(g.order, -1).tolist())
+    mine = keys(group)
+    for name in shipped_group_names():
+        candidate = load_group(name)
+        if candidate.order == group.order and candidate.dim == group.dim and keys(candidate) == mine:
+            return candidate
+    return replace(group, name=plane_name(group)) if group.dim == 2 else group
+
+
+def plane_name(group: FiniteGroup) -> str:
+    """C<n> for n rotations; D<n> for n rotations and n mirrors, the alias D<n> when a mirror is
+    the X axis, else with the smallest mirror angle: 'D1 (mirror at 45°)'."""
+    mirrors = [_degrees(_turns(m) * math.pi) % 180.0 for m in group.matrices if np.linalg.det(m) < 0]
+    n = group.order - len(mirrors)
+    if not mirrors:
+        return f"C{n}"
+    first = min(mirrors)
+    return f"D{n}" if first == 0.0 else f"D{n} (mirror at {first:g}°)"
 
 
 def group_from_mapping(data: Any, source: str) -> FiniteGroup:

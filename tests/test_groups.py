@@ -8,8 +8,8 @@ import sympy as sp
 
 from symrl import groups
 from symrl.errors import GroupError
-from symrl.groups import (FiniteGroup, group_from_mapping, is_zero, load_group, load_group_file,
-                          shipped_group_names)
+from symrl.groups import (FiniteGroup, group_from_generators, group_from_mapping, is_zero,
+                          load_group, load_group_file, named, shipped_group_names)
 from symrl.testing import assert_group
 
 EXPECTED = {"trivial": 1, "Fx": 2, "Fy": 2, "Fxy": 4, "R2": 2, "R3": 3, "R4": 4, "R5": 5, "R6": 6,
@@ -37,6 +37,30 @@ def test_composition_equals_the_shipped_dihedral_group():
     composed, shipped = load_group("Fxy*R4"), load_group("FxyR4")
     as_set = lambda g: {tuple(np.round(m, 9).ravel()) for m in g.matrices}
     assert as_set(composed) == as_set(shipped)
+
+
+def _rotation(turns: sp.Expr) -> sp.Matrix:
+    return sp.Matrix([[sp.cos(2 * sp.pi * turns), -sp.sin(2 * sp.pi * turns)],
+                      [sp.sin(2 * sp.pi * turns), sp.cos(2 * sp.pi * turns)]])
+
+
+def _mirror(degrees: int) -> sp.Matrix:
+    c, s = sp.cos(sp.pi * degrees / 90), sp.sin(sp.pi * degrees / 90)
+    return sp.Matrix([[c, s], [s, -c]])
+
+
+@pytest.mark.parametrize("generators,name", [
+    ([_mirror(45)], "D1 (mirror at 45°)"),
+    ([_rotation(sp.Rational(1, 2)), _mirror(45)], "D2 (mirror at 45°)"),
+    ([_rotation(sp.Rational(1, 7)), _mirror(20)], "D7 (mirror at 20°)"),
+    ([_rotation(sp.Rational(1, 8))], "C8"),
+    ([_rotation(sp.Rational(1, 8)), _mirror(0)], "D8"),
+    ([_rotation(sp.Rational(1, 4)), _mirror(45)], "FxyR4"),       # shipped: its name
+    ([_rotation(sp.Rational(1, 3)), _mirror(30)], "FyR3"),
+    ([_mirror(90)], "Fy"),
+])
+def test_a_found_group_is_named_as_symrl_groups_would(generators, name):
+    assert named(group_from_generators("found", generators)).name == name
 
 
 def test_fx_is_the_reflection_across_the_x_axis():

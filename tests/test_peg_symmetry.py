@@ -182,7 +182,7 @@ def test_one_step_equivariance_under_heavy_pressing(tasks, name):
 
 @pytest.mark.parametrize("name,expected,order", [
     ("triangle", "FxR3", 6), ("square", "FxyR4", 8), ("pentagon", "FxR5", 10),
-    ("hexagon", "FxyR6", 12), ("round", "symmetries", 48), ("cross", "FxyR4", 8),
+    ("hexagon", "FxyR6", 12), ("round", "D24", 48), ("cross", "FxyR4", 8),
     ("rectangle", "Fxy", 4)])
 def test_the_largest_symmetry_group_of_each_part_is_found(tasks, name, expected, order):
     group = tasks[name].symmetry_group()
@@ -193,7 +193,7 @@ def test_the_largest_symmetry_group_of_each_part_is_found(tasks, name, expected,
 def test_an_l_shape_has_only_its_diagonal_mirror():
     task = make_task(PegInHoleConfig(part="custom", shape=ShapeConfig(kind="outline", vertices=L_SHAPE)))
     group = task.symmetry_group()
-    assert group.order == 2
+    assert (group.name, group.order) == ("D1 (mirror at 45°)", 2)
     np.testing.assert_array_equal(group.matrices[group.generators[0]], [[0, 1], [1, 0]])
 
 

@@ -18,8 +18,7 @@ import sympy as sp
 
 from symrl.errors import SpecError
 from symrl.exact import ExpressionError, parse_exact
-from symrl.groups import FiniteGroup, group_from_generators, is_zero, load_group, \
-    shipped_group_names
+from symrl.groups import FiniteGroup, group_from_generators, is_zero, load_group, named
 
 ExactPoint = tuple[sp.Expr, sp.Expr]
 _FLOAT_MATCH_TOL = 1e-9      # candidate matching before the exact test
@@ -361,9 +360,8 @@ def largest_symmetry_group(outline: Outline) -> FiniteGroup:
         if bad is not None:     # floats matched to 1e-9 but the exact test did not
             raise SpecError(f"params.shape: vertex ({float(bad[0]):.6g}, {float(bad[1]):.6g}) is "
                             "within 1e-9 m of a symmetric position but not exactly on it")
-    found = group_from_generators("symmetries", [sp.ImmutableMatrix(g) for g in generators],
-                                  source="the part's outline")
-    return named_like_shipped(found)
+    return named(group_from_generators("largest", [sp.ImmutableMatrix(g) for g in generators],
+                                       source="the part's outline"))
 
 
 def _exact_map(a: ExactPoint, b: ExactPoint, mirror: bool) -> sp.Matrix | None:
@@ -378,15 +376,3 @@ def _exact_map(a: ExactPoint, b: ExactPoint, mirror: bool) -> sp.Matrix | None:
         return sp.Matrix([[sp.expand(c), sp.expand(s)], [sp.expand(s), sp.expand(-c)]])
     c, s = (b[0] * ax + b[1] * ay) / r2, (b[1] * ax - b[0] * ay) / r2
     return sp.Matrix([[sp.expand(c), sp.expand(-s)], [sp.expand(s), sp.expand(c)]])
-
-
-def named_like_shipped(group: FiniteGroup) -> FiniteGroup:
-    """The shipped group with exactly these elements (compared as proven matrices), when one
-    exists: 'FxyR4' reads better than generators."""
-    keys = lambda g: sorted(np.round(g.matrices, 9).reshape(len(g.matrices), -1).tolist())
-    mine = keys(group)
-    for name in shipped_group_names():
-        candidate = load_group(name)
-        if candidate.order == group.order and candidate.dim == group.dim and keys(candidate) == mine:
-            return candidate
-    return group
