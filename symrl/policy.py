@@ -68,10 +68,12 @@ class TrainedPolicy:
         rollout(env, act, reset,
                 observe=lambda e: frames.append(physics.render(height=height, width=width, camera_id=0)))
         out.parent.mkdir(parents=True, exist_ok=True)
-        try:
-            imageio.mimsave(out, frames, fps=10)
-        except (ValueError, RuntimeError, ImportError):  # no ffmpeg backend: fall back to GIF
-            out = out.with_suffix(".gif")
-            imageio.mimsave(out, frames, duration=0.1)
+        if out.suffix != ".gif":
+            try:  # FFMPEG by name: a search by extension imports every plugin, and some warn
+                imageio.mimsave(out, frames, fps=10, format="FFMPEG")
+                return out
+            except (ValueError, RuntimeError, ImportError):  # no ffmpeg backend: a GIF instead
+                out = out.with_suffix(".gif")
+        imageio.mimsave(out, frames, duration=0.1)
         return out
 
