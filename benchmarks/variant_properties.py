@@ -1,0 +1,102 @@
+"""What defines each task variant, measured: the wrist's compliance, the peg end's offset from the
+arm tip, and the scripted expert.  Used by memoryless_baseline.py to write pomdp.md.
+
+    python benchmarks/variant_properties.py --variant authors
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
+from symrl.tasks.peg_in_hole import task as tsk
+
+PROBE_FORCE_N = 1.0
+
+
+def compliance(config: PegInHoleConfig) -> dict[str, float]:
+    """Static compliance at the peg end, the flange held in free air: a 1 N push sideways and up.
+
+    Returns mm/N sideways, °/N of tilt and mm/N upwards (compression).
+    """
+    env = make_task(config).make_env(0)
+    env.reset()
+    physics = env.physics
+    out = {}
+    for name, direction in (("side", np.array([1.0, 0.0, 0.0])), ("up", np.array([0.0, 0.0, 1.0]))):
+        tsk.place_arm(physics, np.array([0.0, 0.0, 0.1]))
+        physics.data.mocap_pos[:] = 0.0
+        for _ in range(10):   # settle, then push
+            env.step(np.zeros(3))
+        rest_end = physics.site_pos("peg_end")
+        peg = physics.model.name2id("peg", "body")
+        end, body = physics.site_pos("peg_end"), physics.data.xpos[peg]
+        physics.data.xfrc_applied[peg, :3] = PROBE_FORCE_N * direction
+        physics.data.xfrc_applied[peg, 3:] = np.cross(end - body, PROBE_FORCE_N * direction)
+        for _ in range(20):
+            env.step(np.zeros(3))
+        moved = (physics.site_pos("peg_end") - rest_end) * 1000.0
+        axis = physics.site_rot("peg_end")[:, 2]
+        physics.data.xfrc_applied[:] = 0.0
+        if name == "side":
+            out["side_mm_per_n"] = float(moved[0]) / PROBE_FORCE_N
+            out["tilt_deg_per_n"] = float(np.degrees(np.arccos(abs(axis[2])))) / PROBE_FORCE_N
+        else:
+            out["up_mm_per_n"] = float(moved[2]) / PROBE_FORCE_N
+    return out
+
+
+def peg_end_offsets(config: PegInHoleConfig, controller, n: int, seed0: int = 1000) -> dict[str, float]:
+    """The peg end's planar offset from the arm tip as the robot sees it (the peg end relative
+    to the true hole, minus the observed tip), in mm: at the first observation, and over the
+    steps in free air before the first contact under `controller`."""
+    task = make_task(config)
+    first, free = [], []
+    for seed in range(seed0, seed0 + n):
+        env = task.make_env(seed)
+        ts = env.reset()
+        first.append(_offset_mm(env, ts.observation))
+        while not ts.last():
+            ts = env.step(controller(ts.observation))
+            if env.physics.data.ncon:
+                break
+            free.append(_offset_mm(env, ts.observation))
+    return {"first_median": float(np.median(first)), "first_max": float(np.max(first)),
+            "free_median": float(np.median(free)), "free_p90": float(np.percentile(free, 90))}
+
+
+def _offset_mm(env, observation: np.ndarray) -> float:
+    seen_tip = observation[:2] * tsk.POSITION_SCALE_M
+    return float(np.linalg.norm(env.physics.site_in_hole("peg_end")[:2] - seen_tip)) * 1000.0
+
+
+def expert(config: PegInHoleConfig, n: int) -> tuple[int, list[int]]:
+    """The scripted expert's successes and episode lengths over seeds 0..n-1."""
+    task, successes, lengths = make_task(config), 0, []
+    for seed in range(n):
+        env, policy = task.make_env(seed), task.expert(seed)
+        ts, steps = env.reset(), 0
+        while not ts.last():
+            ts, steps = env.step(policy(env)), steps + 1
+        successes += int(ts.discount == 0.0 and ts.reward > 0.5)
+        lengths.append(steps)
+    return successes, lengths
+
+
+def main() -> None:
+    from memoryless_baseline import VARIANTS, Controller
+
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--variant", choices=tuple(VARIANTS), default="authors")
+    parser.add_argument("-n", type=int, default=20)
+    args = parser.parse_args()
+    config = PegInHoleConfig(part="square", **VARIANTS[args.variant])
+    print(compliance(config))
+    print(peg_end_offsets(config, Controller(0.35), args.n))
+    print(expert(config, args.n))
+
+
+if __name__ == "__main__":
+    main()
