@@ -49,7 +49,7 @@ setup(
         "imageio>=2.34",
     ],
     extras_require={
-        "test": ["pytest>=8", "ray>=2.40", "gymnasium>=1.0"],
+        "test": ["pytest>=8", "pytest-xdist>=3.5", "ray>=2.40", "gymnasium>=1.0"],
         "ray": ["ray>=2.40"],
         "video": ["imageio-ffmpeg>=0.5"],
         "gym": ["gymnasium>=1.0"],

@@ -5,6 +5,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
+from markers import slow_cases
 from symrl.agents.networks import build_networks, group_types, lstm_scan, _lstm_gates
 from symrl.agents.squash import RadialTanh, radial_groups, squash_bijector
 from symrl.api import Spaces
@@ -80,16 +81,18 @@ def _check_equivariant(name, rnn, critic_layer_norm=False):
         jax.config.update("jax_enable_x64", False)
 
 
-@pytest.mark.parametrize("name", GROUPS)
+@pytest.mark.parametrize("name", slow_cases(GROUPS, set(GROUPS) - {"R3"}))
 def test_every_equi_network_is_equivariant_lstm(name):
     _check_equivariant(name, "lstm")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["FxyR4", "R3"])
 def test_every_equi_network_is_equivariant_gru(name):
     _check_equivariant(name, "gru")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["FxyR4", "R5"])
 def test_a_layer_normalised_equi_critic_stays_invariant(name):
     _check_equivariant(name, "lstm", critic_layer_norm=True)

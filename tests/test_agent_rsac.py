@@ -30,6 +30,7 @@ def _peg_spaces():
     return Spaces.build(obs, Layout.of([("delta", "vector", 3)]), load_group("FxyR4"))
 
 
+@pytest.mark.slow
 def test_actor_loss_uses_the_critic_before_its_step():
     agent = make_rsac(RSACConfig(**SMALL), _peg_spaces())
     state, batch = agent.init(jax.random.PRNGKey(0)), _peg_like_batch()
@@ -51,6 +52,7 @@ def test_actor_loss_uses_the_critic_before_its_step():
     np.testing.assert_allclose(float(metrics["actor_loss"]), before, rtol=1e-5, atol=1e-7)
 
 
+@pytest.mark.slow
 def test_aux_loss_makes_the_critic_invariant():
     spaces, batch = _peg_spaces(), _peg_like_batch()
     # fit a critic with a negligible aux weight (so it is measured but not enforced) ...
@@ -66,6 +68,7 @@ def test_aux_loss_makes_the_critic_invariant():
     assert float(metrics["critic_aux_loss"]) < start / 10.0, (start, metrics["critic_aux_loss"])
 
 
+@pytest.mark.slow
 def test_rsac_learns_to_remember_a_cue():
     env, agent = CueMemory(delay=2, seed=0), make_rsac(
         RSACConfig(**SMALL, lr=3e-3, seq_len=3, batch_size=32, gamma=0.9), scalar_spaces(2, 1))
@@ -80,6 +83,7 @@ def test_rsac_learns_to_remember_a_cue():
     assert np.mean(returns) > 0.8, returns
 
 
+@pytest.mark.slow
 def test_behaviour_cloning_pulls_the_actor_to_demonstrated_actions_only():
     spaces, batch = _peg_spaces(), _peg_like_batch()
     batch = batch._replace(actions=0.5 * batch.actions)          # inside the action set
@@ -118,6 +122,7 @@ def _peg_spaces_with_bounds():
                         lambda gamma: (-1.0, 1.0))
 
 
+@pytest.mark.slow
 def test_td_clip_keeps_targets_inside_the_return_bounds():
     # Q ≈ 0 initially, so the loss is about 2·mean y²: with y clipped to [-1, 1] it is at most 2
     assert _critic_loss_with_target_offset(100.0, td_clip=True) <= 2.0 + 1e-3
@@ -129,6 +134,7 @@ def test_td_clip_needs_bounds_from_the_task():
         make_rsac(RSACConfig(**SMALL, td_clip=True), _peg_spaces())
 
 
+@pytest.mark.slow
 def test_a_layer_normalised_critic_is_bounded_by_its_output_layer():
     """LayerNorm makes each hidden layer's norm independent of the input's scale, so Q cannot
     grow without bound as actions or observations move away from the data (RLPD's argument)."""

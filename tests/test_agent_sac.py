@@ -10,6 +10,7 @@ from symrl.errors import SpecError
 from fake_envs import Bandit, episodes_to_batch, run_episode, scalar_spaces
 
 
+@pytest.mark.slow
 def test_sac_learns_a_bandit():
     env, agent = Bandit(target=0.5), make_sac(SACConfig(lr=3e-3, hidden=(32, 32)), scalar_spaces(1, 1))
     state, key, episodes = agent.init(jax.random.PRNGKey(0)), jax.random.PRNGKey(1), []

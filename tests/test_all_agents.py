@@ -9,6 +9,8 @@ training on fake environments are in tests/test_agent_*.py), so the peg runs her
 import numpy as np
 import pytest
 
+from markers import slow_cases
+
 from symrl.runner import Runner
 from symrl.spec import load_spec
 
@@ -16,10 +18,10 @@ AGENTS = ["sac_state", "sac_obs", "rsac_equi"]
 SMALL = ["agent.params.batch_size=2"]
 
 
-@pytest.mark.parametrize("agent", AGENTS)
+@pytest.mark.parametrize("agent", slow_cases(AGENTS, ["sac_state", "rsac_equi"]))
 def test_every_agent_trains_on_the_peg(agent, tmp_path):
     overrides = [*SMALL, "train.env_steps=20", "train.demos=1", "train.eval_every=20",
-                 "eval.episodes=1"]
+                 "eval.episodes=1", "train.updates_per_step=0.1"]
     spec = load_spec("square_FxyR4", overrides, profile="quick", agent=agent)
     runner = Runner(spec, run_dir=tmp_path / "r", runs_root=tmp_path, quiet=True)
     history = runner.run()

@@ -82,9 +82,11 @@ def test_an_ablation_across_specs_can_share_one_panel(tmp_path, capsys):
     assert out.read_bytes()[:4] == b"\x89PNG" and capsys.readouterr().out.strip() == str(out)
 
 
+@pytest.mark.slow
 def test_local_sweep_then_plot_table_and_eval(tmp_path, plugin_env, capsys):
     grid = jobs([spec_file(tmp_path)], ["sac_obs", "rsac"], [0, 1], None,
-                ["agent.params.batch_size=4"], str(tmp_path / "runs"))
+                ["agent.params.batch_size=4", "agent.params.seq_len=16",
+                 "train.updates_per_step=0.25"], str(tmp_path / "runs"))
     results = run_local(grid, workers=2)
     assert len(results) == 4 and all(r["env_steps"] >= 120 for r in results)
     runs = expand_run_dirs([str(tmp_path / "runs")])
@@ -108,6 +110,7 @@ def test_local_sweep_then_plot_table_and_eval(tmp_path, plugin_env, capsys):
     assert all(row.split(" | ")[1] == "point" and row.endswith("|") for row in rows[2:])
 
 
+@pytest.mark.slow
 def test_ray_sweep_writes_the_same_run_directories(tmp_path, plugin_env):
     pytest.importorskip("ray")
     grid = jobs([spec_file(tmp_path)], ["sac_obs"], [0], None, [], str(tmp_path / "ray_runs"))

@@ -78,6 +78,7 @@ def test_env_contract_seeded_truncated_positions_only():
     assert env.action_spec().minimum == -1 and env.action_spec().maximum == 1
 
 
+@pytest.mark.slow
 def test_quick_profile_runs_end_to_end(tmp_path, capsys):
     """What CI runs: the spec with the quick profile (shrunk: the profile's train.demos would
     ask cart-pole, which has no expert, for demonstrations, so it is set back to 0)."""

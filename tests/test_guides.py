@@ -17,6 +17,7 @@ import jax
 import numpy as np
 import pytest
 
+from markers import slow_cases
 from symrl import registry
 from symrl.api import Spaces
 from symrl.groups import load_group
@@ -59,7 +60,7 @@ def symrl(command: str, cwd: Path) -> subprocess.CompletedProcess:
                           capture_output=True, text=True, timeout=300)
 
 
-@pytest.mark.parametrize("guide", GUIDES)
+@pytest.mark.parametrize("guide", slow_cases(GUIDES, ["new-part-shape"]))
 def test_guide_commands_run(guide, project):
     for lang, body in blocks(guide):
         if lang == "bash":

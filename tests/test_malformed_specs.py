@@ -10,6 +10,7 @@ import time
 import pytest
 import yaml
 
+from markers import slow_cases
 from symrl.cli import main
 from symrl.spec import find_spec_file
 
@@ -49,7 +50,7 @@ def malformed(data):
             yield f"add {path}.bogus_key", path[0], case
 
 
-@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("name", slow_cases(SHIPPED, ["round_FxyR4"]))
 def test_every_malformed_variant_is_one_line_and_exit_2(tmp_path, name):
     data = yaml.safe_load(find_spec_file(name).read_text())
     path = tmp_path / f"{name}.yaml"

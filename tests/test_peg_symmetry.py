@@ -197,6 +197,7 @@ def test_an_l_shape_has_only_its_diagonal_mirror():
     np.testing.assert_array_equal(group.matrices[group.generators[0]], [[0, 1], [1, 0]])
 
 
+@pytest.mark.slow
 def test_the_star_spec_is_exactly_symmetric_under_fxr5_only(capsys):
     from symrl.cli import main
     assert main(["check", "star_FxR5"]) == 0

@@ -36,6 +36,7 @@ def spec_path(tmp_path) -> Path:
     return path
 
 
+@pytest.mark.slow
 def test_a_piped_run_prints_a_line_per_evaluation_and_per_phase1_tenth(tmp_path, spec_path):
     env = {**os.environ, "SYMRL_PLUGINS": "fake_plugins",
            "PYTHONPATH": os.pathsep.join(filter(None, [str(TESTS), os.environ.get("PYTHONPATH")]))}

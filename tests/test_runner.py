@@ -80,6 +80,7 @@ def test_the_updates_stopwatch_includes_the_wait_for_asynchronous_updates(tmp_pa
     assert runner.counters.updates == 3
 
 
+@pytest.mark.slow
 def test_a_killed_run_resumes_to_the_same_result(tmp_path):
     path = spec_file(tmp_path)
     straight = Runner(load_spec(path), run_dir=tmp_path / "straight", quiet=True).run()
@@ -116,6 +117,7 @@ def test_a_directory_made_by_another_spec_is_refused(tmp_path):
         Runner(load_spec(path), run_dir=tmp_path / "r", quiet=True).run()
 
 
+@pytest.mark.slow
 def test_a_larger_budget_extends_a_run_to_the_result_of_a_fresh_one(tmp_path):
     path = spec_file(tmp_path)
     straight = Runner(load_spec(path), run_dir=tmp_path / "straight", quiet=True).run()

@@ -4,6 +4,7 @@ from pathlib import Path
 
 import pytest
 
+from markers import slow_cases
 from symrl import rundir
 from symrl.cli import main
 from symrl.policy import TrainedPolicy
@@ -11,11 +12,14 @@ from symrl.spec import load_spec
 
 SPECS = sorted(p.stem for p in (Path(__file__).parents[1] / "specs").glob("*.yaml"))
 PEG_SPECS = [s for s in SPECS if not s.startswith("cartpole")]
+FAST_SPEC = "square_FxyR4"      # the README's first command: the edit loop runs it end to end
+# Both phases, two evaluations and the plot, on as few updates as run them (a tenth per step)
 TINY = ["--profile", "quick", "--set", "train.env_steps=40", "--set", "train.demos=2",
-        "--set", "train.eval_every=40", "--set", "eval.episodes=1", "--quiet"]
+        "--set", "train.eval_every=40", "--set", "eval.episodes=1",
+        "--set", "train.updates_per_step=0.1", "--quiet"]
 
 
-@pytest.mark.parametrize("name", SPECS)
+@pytest.mark.parametrize("name", slow_cases(SPECS, ["star_FxR5"]))  # its proof takes seconds
 def test_shipped_spec_checks(name, capsys):
     assert main(["check", name]) == 0
     assert "proven a symmetry" in capsys.readouterr().out
@@ -34,7 +38,7 @@ def runs_root(tmp_path_factory):
     return tmp_path_factory.mktemp("runs")
 
 
-@pytest.mark.parametrize("name", PEG_SPECS)
+@pytest.mark.parametrize("name", slow_cases(PEG_SPECS, set(PEG_SPECS) - {FAST_SPEC}))
 def test_shipped_peg_spec_runs_end_to_end(name, runs_root, capsys):
     assert main(["run", name, *TINY, "--runs-root", str(runs_root)]) == 0
     run = runs_root / name / "rsac_aug_aux" / "seed0"
@@ -43,6 +47,7 @@ def test_shipped_peg_spec_runs_end_to_end(name, runs_root, capsys):
     assert rundir.read_spec(run)["source"] == f"specs/{name}.yaml"     # no install path
 
 
+@pytest.mark.slow
 def test_generalisation_and_replay(runs_root, tmp_path, capsys):
     """The triangle policy evaluated on the pentagon (the paper's study), and its video."""
     run = runs_root / "triangle_R3" / "rsac_aug_aux" / "seed0"
@@ -58,6 +63,7 @@ def test_generalisation_and_replay(runs_root, tmp_path, capsys):
     assert video.exists() and video.stat().st_size > 1000
 
 
+@pytest.mark.slow
 def test_the_trace_example_prints_each_step_of_a_hardware_policy(runs_root, capsys, monkeypatch):
     """examples/trace_policy.py, as docs/results/hardware/ uses it: one line per step, to the end."""
     import runpy
