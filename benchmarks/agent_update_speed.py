@@ -20,6 +20,7 @@ from typing import Callable
 
 import jax
 import numpy as np
+import report
 
 from symrl import profiles as symrl_profiles
 from symrl.api import Batch, Spaces
@@ -137,7 +138,7 @@ def main() -> None:
                         "one update over, e.g. 1,2,4 (does one process for several seeds pay?)")
     args = parser.parse_args()
     profiles = list(PROFILES) if args.profile == "all" else [args.profile]
-    print(f"jax {jax.__version__}, devices {jax.devices()}")
+    print(f"{report.cpu_model()}; jax {jax.__version__}, devices {jax.devices()}")
     if args.interleave:
         names = args.agents.split(",")
         seeds = tuple(int(k) for k in args.seeds.split(","))

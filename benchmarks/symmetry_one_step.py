@@ -6,7 +6,7 @@ state s is moved by each group element g, stepped once with ρ_act(g)·a, and co
 original next step.  Signed permutation elements (quarter turns, axis and diagonal mirrors) can
 be exact in floating point; rotations by 60°, 72° or 120° cannot.
 
-    python benchmarks/symmetry_one_step.py [--parts square,round] \
+    python benchmarks/symmetry_one_step.py [--parts square,round] [--set task.params.KEY=VALUE] \
         [--out benchmarks/results/symmetry_one_step.md]
 """
 
@@ -45,9 +45,10 @@ def trajectories() -> list[list[np.ndarray]]:
     return [gentle, press, jam, across, turn]
 
 
-def errors_by_force(spec_name: str, seeds: int = 3) -> dict[tuple[float, float], tuple[float, int]]:
+def errors_by_force(spec_name: str, overrides: list[str], seeds: int = 3
+                    ) -> dict[tuple[float, float], tuple[float, int]]:
     """Worst error and state count per force bin, over every trajectory from `seeds` starts."""
-    spec = load_spec(spec_name)
+    spec = load_spec(spec_name, overrides)
     task, group = build_task(spec), spec.group
     rho_obs = representation(task.obs_layout, group)
     rho_act = representation(task.action_layout, group)
@@ -81,17 +82,20 @@ def errors_by_force(spec_name: str, seeds: int = 3) -> dict[tuple[float, float],
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--parts", default=",".join(SPECS))
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="spec overrides, e.g. task.params.dynamics=damped")
     p.add_argument("--out", default="benchmarks/results/symmetry_one_step.md")
     args = p.parse_args()
+    sets = "".join(f" --set {o}" for o in args.overrides)
     header = " | ".join(f"{lo:.0f}–{hi:.0f} N" if np.isfinite(hi) else f"≥ {lo:.0f} N" for lo, hi in BINS)
     lines = ["# One-step symmetry error by contact force", "",
              f"Measured {datetime.date.today()} on {platform.machine()} ({report.cpu_model()}), "
-             "with `python benchmarks/symmetry_one_step.py`. Worst max |Δobs| (normalised units) "
+             f"with `python benchmarks/symmetry_one_step.py{sets}`. Worst max |Δobs| (normalised units) "
              "over the group's elements; in brackets, how many states fell in the bin. `–`: none.",
              "", f"| part | group | {header} |", "|---|---|" + "---:|" * len(BINS)]
     for part in args.parts.split(","):
         spec = SPECS[part]
-        worst = errors_by_force(spec)
+        worst = errors_by_force(spec, args.overrides)
         cells = " | ".join(f"{e:.1e} ({n})" if n else "–" for e, n in worst.values())
         lines.append(f"| {part} | {load_spec(spec).group.name} | {cells} |")
         print(lines[-1], flush=True)

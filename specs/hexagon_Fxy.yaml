@@ -3,7 +3,7 @@ description: >-
   a subgroup of its best group R6. The paper: a bigger group learns faster.
 task:
   name: peg_in_hole
-  params: {part: hexagon}
+  params: {part: hexagon, dynamics: authors}
 group: Fxy
 agent:
   name: rsac_aug_aux

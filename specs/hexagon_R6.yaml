@@ -3,7 +3,7 @@ description: >-
   with the paper's best group for this shape (R6) and the paper's 200 demonstrations.
 task:
   name: peg_in_hole
-  params: {part: hexagon}
+  params: {part: hexagon, dynamics: authors}
 group: R6
 agent:
   name: rsac_aug_aux

@@ -3,7 +3,7 @@ description: >-
   with the paper's best group for this shape (R5) and the paper's 200 demonstrations.
 task:
   name: peg_in_hole
-  params: {part: pentagon}
+  params: {part: pentagon, dynamics: authors}
 group: R5
 agent:
   name: rsac_aug_aux

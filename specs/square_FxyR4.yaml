@@ -3,7 +3,7 @@ description: >-
   with the paper's best group for this shape (FxyR4) and the paper's 100 demonstrations.
 task:
   name: peg_in_hole
-  params: {part: square}
+  params: {part: square, dynamics: authors}
 group: FxyR4
 agent:
   name: rsac_aug_aux

@@ -5,7 +5,7 @@ description: >-
   reference's torque bug costs (issue 12, experiment 6).
 task:
   name: peg_in_hole
-  params: {part: square, torque_kind: vector}
+  params: {part: square, torque_kind: vector, dynamics: authors}
 group: FxyR4
 agent:
   name: rsac_aug_aux

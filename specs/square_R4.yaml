@@ -3,7 +3,7 @@ description: >-
   a subgroup of its best group FxyR4. The paper: a bigger group learns faster.
 task:
   name: peg_in_hole
-  params: {part: square}
+  params: {part: square, dynamics: authors}
 group: R4
 agent:
   name: rsac_aug_aux

@@ -3,7 +3,7 @@ description: >-
   with the paper's best group for this shape (R3) and the paper's 100 demonstrations.
 task:
   name: peg_in_hole
-  params: {part: triangle}
+  params: {part: triangle, dynamics: authors}
 group: R3
 agent:
   name: rsac_aug_aux

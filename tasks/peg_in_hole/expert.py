@@ -18,7 +18,9 @@ from symrl.tasks.peg_in_hole import task as tsk
 PRESS_FORCE_N = 1.0           # target contact force while sliding (light: friction tilts the peg)
 LEAD_M = 0.01                 # while sliding the flange leads the peg end by at most this
 OVERSHOOT_M = 0.003           # ... aiming this far past the hole centre
-OVER_HOLE_M = 0.0015          # peg end this close to the hole axis at the surface: insert
+OVER_HOLE_M = 0.001           # peg end this close to the hole axis at the surface: insert (1.5 mm
+                              # left the round peg on the rim of its 1 mm clearance in 10 % of the
+                              # `authors` episodes)
 JAM_FORCE_N = 15.0            # pushing this hard inside the hole: back off
 RIM_FORCE_N = 6.0             # pushing this hard before the peg dropped in: it sits on the rim
 DROPPED_M = 0.003             # peg end this far below the surface: it is in the hole
