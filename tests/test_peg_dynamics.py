@@ -119,6 +119,18 @@ def test_the_authors_wrist_is_preloaded_and_stiff_in_compression():
     assert stiff / force < 0.3 * soft / soft_force
 
 
+def test_the_authors_arm_pushes_at_most_its_force_limit():
+    env = _task().make_env(0)
+    env.reset()
+    tsk.place_arm(env.physics, np.array([0.05, 0.0, 0.0]))   # beside the hole, on the plate
+    forces = []
+    for _ in range(30):   # drive the target 30 cm into the plate
+        env.step(np.array([0.0, 0.0, -1.0]))
+        forces.append(np.linalg.norm(env.physics.wrench_hole()[0]))
+    assert env.physics.data.actuator_force[2] == pytest.approx(-mdl.AUTHORS_ARM_FORCE_LIMIT_N)
+    assert np.mean(forces[-10:]) < 1.5 * mdl.AUTHORS_ARM_FORCE_LIMIT_N
+
+
 def test_the_step_cap_is_the_authors_ball_or_the_planar_disk():
     np.testing.assert_allclose(tsk.effective_action([1, 1, -2], "damped"), [2 ** -0.5, 2 ** -0.5, -1])
     np.testing.assert_allclose(tsk.effective_action([1, 1, -2], "authors"), [3 ** -0.5, 3 ** -0.5, -3 ** -0.5])

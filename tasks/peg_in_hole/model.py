@@ -53,6 +53,11 @@ WRIST_BALL = "wrist_ball"
 # it, the tip overshoots by 26 % two steps later.  (ω_n, ζ) per axis; gains = M ω², 2 ζ ω M.
 AUTHORS_ARM_XY = (11.0, 0.39)
 AUTHORS_ARM_Z = (12.7, 0.44)
+# Their arm is torque-limited (±150 N·m at the shoulder, ±28 N·m at the wrist joints, whose lever
+# to the peg end is about 0.2 m), and a UR e-Series' default safety limit on the tool force is
+# 150 N: the flange servo pushes at most this hard along each axis, not the 1 kN that an
+# unbounded servo reached with its target driven into the plate.
+AUTHORS_ARM_FORCE_LIMIT_N = 150.0
 
 
 @dataclass(frozen=True)
@@ -184,8 +189,10 @@ def build_mjcf(config: PegInHoleConfig, geo: Geometry) -> mjcf.RootElement:
         peg.add("geom", name=f"peg_{i}", type="mesh", mesh=f"peg_{i}", material="peg", mass=0)
     peg.add("site", name="peg_end", pos=(0, 0, -length), size=(0.002,), rgba=(1, 0, 0, 1))
 
+    limit = ({"forcerange": (-AUTHORS_ARM_FORCE_LIMIT_N, AUTHORS_ARM_FORCE_LIMIT_N)}
+             if config.dynamics == "authors" else {})
     for name, (kp, kv) in zip(FLANGE_JOINTS, servo_gains(config.dynamics)):
-        root.actuator.add("position", name=name, joint=name, kp=kp, kv=kv)
+        root.actuator.add("position", name=name, joint=name, kp=kp, kv=kv, **limit)
     root.sensor.add("force", name="ft_force", site="ft")
     root.sensor.add("torque", name="ft_torque", site="ft")
     return root
