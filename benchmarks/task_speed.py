@@ -58,7 +58,7 @@ def raw_rate(task, plans) -> float:
         env.reset()
         t0 = time.perf_counter()
         for a in actions:
-            d.ctrl[:] += tsk.ACTION_STEP_M * tsk.effective_action(a, task.config.dynamics)
+            d.ctrl[:] += tsk.ACTION_STEP_M * tsk.effective_action(a, tsk.STEP_CAP[task.config.dynamics])
             mujoco.mj_step(m, d, n_sub)
         elapsed += time.perf_counter() - t0
         steps += len(actions)

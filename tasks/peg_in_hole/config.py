@@ -133,7 +133,7 @@ class PegInHoleHardwareConfig(PegInHoleConfig):
     max_episode_steps: int = field(default=50, metadata={"min": 1, "max": 100000})
     force_threshold_n: float = field(default=10.0, metadata={"gt": 0.0})
     expert_style: Literal["human", "fast"] = "fast"
-    dynamics: Dynamics = "damped"   # the robot protocol on the authors' dynamics is issue 30
+    dynamics: Dynamics = "authors"
     backend: Literal["mujoco", "ur"] = "mujoco"
     calibration: str | None = None
     step_xy_m: float = field(default=0.01, metadata={"gt": 0.0, "max": 0.05})

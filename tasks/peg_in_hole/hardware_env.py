@@ -71,7 +71,8 @@ class HardwareEnv(dm_env.Environment):
         config = self._config
         self._steps += 1
         try:
-            self.backend.move_tip(tsk.effective_action(action, config.dynamics) * self._step_m)
+            # The protocol's steps: step_xy_m in the plane (a disk: rotation invariant), step_z_m.
+            self.backend.move_tip(tsk.effective_action(action, "disk") * self._step_m)
         except SafetyFault as fault:
             self.safety_stops += 1
             self.last_fault = str(fault)

@@ -50,6 +50,7 @@ START_RADIUS_M = 0.05
 START_LIFT_M = (0.05, 0.12)
 REST_HEIGHT_M = 0.03          # the authors' arm at rest: peg end 28.5-34.5 mm above the plate
 TOOL_OFFSET_M = 0.0017       # the authors' peg end hangs this far off the arm tip, at rest
+SETTLE_STEPS = 100            # physics steps (0.2 s) for the preloaded wrist to settle at a reset
 RESET_STEPS = 5               # the authors' reset: this many steps of one random action
 OBS_DIM = 9
 STATE_DIM = 9
@@ -119,7 +120,7 @@ class PegInHole(base.Task):
         self.last_observation = self.get_observation(physics)
 
     def before_step(self, action: np.ndarray, physics: Physics) -> None:
-        step = ACTION_STEP_M * effective_action(action, self._config.dynamics)
+        step = ACTION_STEP_M * effective_action(action, STEP_CAP[self._config.dynamics])
         physics.data.ctrl[:] = physics.data.ctrl + step
 
     def after_step(self, physics: Physics) -> None:
@@ -192,15 +193,22 @@ def random_lift(random: np.random.RandomState) -> np.ndarray:
 def place_arm(physics: Physics, tip: np.ndarray) -> None:
     """Reset the physics with the arm tip (and its servo target) at `tip`, the wrist at rest."""
     hanging = mdl.WRIST_MASS_KG + mdl.FT_MASS_KG + mdl.PEG_MASS_KG
+    preloaded = bool(physics.named.model.jnt_limited["wrist_z"])
     with physics.reset_context():
         physics.named.data.qpos[list(mdl.FLANGE_JOINTS)] = tip
-        # Start the wrist at its static sag (none against a preloaded stop), so the first
-        # observation is at rest.
-        sag = hanging * physics.model.opt.gravity[2] / mdl.WRIST_K_N_PER_M
-        physics.named.data.qpos["wrist_z"] = sag + physics.named.model.qpos_spring["wrist_z"][0]
-        if physics.named.model.jnt_limited["wrist_z"]:
-            physics.named.data.qpos["wrist_z"] = min(physics.named.data.qpos["wrist_z"][0], 0.0)
         physics.data.ctrl[:] = tip
+        if not preloaded:
+            # Start the wrist at its static sag, so the first observation is at rest.
+            sag = hanging * physics.model.opt.gravity[2] / mdl.WRIST_K_N_PER_M
+            physics.named.data.qpos["wrist_z"] = sag
+    if preloaded:
+        # Where a soft stop balances the preload depends on MuJoCo's constraint softness:
+        # let the wrist settle onto it, then start from rest there, the flange at `tip`.
+        physics.step(SETTLE_STEPS)
+        physics.named.data.qpos[list(mdl.FLANGE_JOINTS)] = tip
+        physics.data.qvel[:] = 0.0
+        physics.data.time = 0.0
+        physics.forward()
 
 
 def in_hole(point: np.ndarray, depth_m: float, inradius_m: float) -> bool:
@@ -208,11 +216,14 @@ def in_hole(point: np.ndarray, depth_m: float, inradius_m: float) -> bool:
     return bool(point[2] <= -depth_m and np.hypot(point[0], point[1]) <= inradius_m)
 
 
-def effective_action(action: np.ndarray, dynamics: str) -> np.ndarray:
+STEP_CAP = {"authors": "ball", "damped": "disk"}   # the authors' IK clips the whole step
+
+
+def effective_action(action: np.ndarray, cap: str) -> np.ndarray:
     """Clip to [-1, 1]³, then cap by the norm (rotation-invariant action sets): the whole step
-    for the `authors` dynamics (their IK controller's norm clip), the planar part for `damped`."""
+    (`ball`) or its planar part (`disk`)."""
     a = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
-    capped = a if dynamics == "authors" else a[:2]
+    capped = a if cap == "ball" else a[:2]
     capped /= max(1.0, float(np.linalg.norm(capped)))
     return a
 
