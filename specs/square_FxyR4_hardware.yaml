@@ -7,7 +7,7 @@ description: >-
   (docs/real-robot.md).
 task:
   name: peg_in_hole_hardware
-  params: {part: square, backend: mujoco}
+  params: {part: square, backend: mujoco, dynamics: authors}
 group: FxyR4
 agent:
   name: rsac_aug_aux
