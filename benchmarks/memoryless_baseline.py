@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import itertools
 import platform
+import sys
 import time
 from dataclasses import dataclass, replace
 
@@ -36,6 +37,12 @@ VARIANTS = {"damped": {"dynamics": "damped"}, "authors": {"dynamics": "authors"}
 REFERENCE = {0.35: {"square": 20, "round": 19, "hexagon": 19, "triangle": 15, "pentagon": 19},
              0.7: {"square": 11, "round": 4, "hexagon": 2, "triangle": 2, "pentagon": 4}}
 CONTACT_N = 1.0
+HEADER = ["# Is the task a true POMDP? A memoryless controller on each variant", "",
+          "The controller and the reference's counts are those of ../shared/reference-facts.md §9 "
+          "(the authors' simulator, 20 episodes per cell, seeds 1000-1019): a_xy = clip(-gain · "
+          "tip_xy / 1 cm, -1, 1), a_z = -0.5 once |tip_xy| < 4 mm. Ours: seeds 1000 on, scaled to "
+          "20. docs/task-variants.md reads these numbers; symmetry_one_step_authors.md and "
+          "symmetry_one_step_hidden.md have the one-step symmetry error of the two new variants.", ""]
 
 
 @dataclass(frozen=True)
@@ -163,12 +170,15 @@ def main() -> None:
     parser.add_argument("what", choices=("table", "grid", "all"))
     parser.add_argument("-n", type=int, default=100, help="episodes per cell")
     parser.add_argument("--fresh", type=int, default=100, help="episodes to score a grid's best on")
-    parser.add_argument("--variant", choices=tuple(VARIANTS), default="authors")
+    parser.add_argument("--variant", choices=tuple(VARIANTS),
+                        help="one variant (default: authors; every variant for `all`)")
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
     t0 = time.perf_counter()
-    lines = [f"Machine: {report.cpu_model()}, {platform.system()}, Python {platform.python_version()}", ""]
-    variants = tuple(VARIANTS) if args.what == "all" else (args.variant,)
+    lines = HEADER + [f"Command: `python benchmarks/memoryless_baseline.py {' '.join(sys.argv[1:])}`  ",
+                      f"Machine: {report.cpu_model()}, {platform.system()}, Python "
+                      f"{platform.python_version()}", ""]
+    variants = (args.variant,) if args.variant else tuple(VARIANTS) if args.what == "all" else ("authors",)
     for variant in variants:
         if args.what in ("table", "all"):
             rows, mean_diff, max_diff = controller_table(variant, args.n)

@@ -24,12 +24,13 @@ import report
 from symrl.reps import representation
 from symrl.runner import flat_obs
 from symrl.spec import build_task, load_spec
-from symrl.tasks.peg_in_hole.task import FORCE_SCALE_N
+from symrl.tasks.peg_in_hole.task import FORCE_SCALE_N, POSITION_SCALE_M
 
 SPECS = {"square": "square_FxyR4", "cross": "cross_FxyR4", "round": "round_FxyR4",
          "triangle": "triangle_R3", "pentagon": "pentagon_R5", "hexagon": "hexagon_R6",
          "star": "star_FxR5"}
 BINS = ((0.0, 50.0), (50.0, 200.0), (200.0, np.inf))
+EDGE = "edge"   # the peg over the plate's outer edge, bent round it: its own bin, whatever the force
 
 
 def trajectories() -> list[list[np.ndarray]]:
@@ -54,7 +55,8 @@ def errors_by_force(spec_name: str, overrides: list[str], seeds: int = 3
     rho_act = representation(task.action_layout, group)
     kind = mujoco.mjtState.mjSTATE_INTEGRATION
     probe = task.make_env(seeds)
-    worst = {b: (0.0, 0) for b in BINS}
+    worst = {b: (0.0, 0) for b in (*BINS, EDGE)}
+    edge_m = task.config.plate_radius_m - task.geometry.peg.circumradius
     for seed, actions in itertools.product(range(seeds), trajectories()):
         env = task.make_env(seed)
         ts = env.reset()
@@ -74,7 +76,8 @@ def errors_by_force(spec_name: str, overrides: list[str], seeds: int = 3
                 task.transform_physics_state(probe.physics, group.matrices[i])
                 moved = flat_obs(probe.step(rho_act[i] @ action).observation).astype(np.float64)
                 err = max(err, float(np.max(np.abs(moved - rho_obs[i] @ nxt))))
-            b = next(b for b in BINS if b[0] <= force < b[1])
+            over_edge = np.hypot(*nxt[:2]) * POSITION_SCALE_M > edge_m
+            b = EDGE if over_edge else next(b for b in BINS if b[0] <= force < b[1])
             worst[b] = (max(worst[b][0], err), worst[b][1] + 1)
     return worst
 
@@ -88,11 +91,14 @@ def main() -> None:
     args = p.parse_args()
     sets = "".join(f" --set {o}" for o in args.overrides)
     header = " | ".join(f"{lo:.0f}–{hi:.0f} N" if np.isfinite(hi) else f"≥ {lo:.0f} N" for lo, hi in BINS)
+    header += " | tip over the plate's edge"
     lines = ["# One-step symmetry error by contact force", "",
              f"Measured {datetime.date.today()} on {platform.machine()} ({report.cpu_model()}), "
              f"with `python benchmarks/symmetry_one_step.py{sets}`. Worst max |Δobs| (normalised units) "
              "over the group's elements; in brackets, how many states fell in the bin. `–`: none.",
-             "", f"| part | group | {header} |", "|---|---|" + "---:|" * len(BINS)]
+             "The force bins hold the states with the arm tip over the plate; the last column those "
+             "where it is past the plate's radius less the peg's circumradius, the peg bent round "
+             "the outer edge.", "", f"| part | group | {header} |", "|---|---|" + "---:|" * (len(BINS) + 1)]
     for part in args.parts.split(","):
         spec = SPECS[part]
         worst = errors_by_force(spec, args.overrides)

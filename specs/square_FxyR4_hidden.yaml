@@ -1,7 +1,7 @@
 description: >-
   The square peg of square_FxyR4 on the truly partially observable variant
-  (docs/task-variants.md): the hole lies up to 3 cm off where the robot believes it is, and the
-  wrist has hysteresis, so no single observation says where the hole is. The paper's premise,
+  (docs/task-variants.md): the hole lies up to 3 cm off where the robot believes it is, so no
+  single observation says where it is. The paper's premise,
   that a memory-based agent solves what a memoryless one cannot (issue 29).
 task:
   name: peg_in_hole

@@ -153,7 +153,8 @@ def test_the_hidden_state_variant_moves_the_hole_and_only_the_expert_knows():
         state = env.state_observation()[:3] * tsk.POSITION_SCALE_M
         np.testing.assert_allclose(state, env.physics.site_pos("peg_end") - hole)   # the true one
     assert max(errors) > 0.01
-    assert task.mjcf_model.find("joint", mdl.WRIST_BALL).frictionloss == config.wrist_friction_nm
+    hysteresis = make_task(PegInHoleConfig(part="square", hidden_state=True, wrist_friction_nm=0.01))
+    assert hysteresis.mjcf_model.find("joint", mdl.WRIST_BALL).frictionloss == 0.01
     env, policy = task.make_env(0), task.expert(0)
     ts = env.reset()
     while not ts.last():

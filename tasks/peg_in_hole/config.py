@@ -92,12 +92,14 @@ class PegInHoleConfig:
     torque_kind: Literal["pseudovector", "vector"] = "pseudovector"
     dynamics: Dynamics = "authors"
     # The truly partially observable variant (docs/task-variants.md): the hole lies off where
-    # the robot believes it, by an isotropic error of up to `hole_error_m`, and the wrist has
-    # dry friction (hysteresis), so neither the hole nor the wrist's state can be read off one
-    # observation.
+    # the robot believes it, by an isotropic error of up to `hole_error_m`, so no single
+    # observation says where it is.  `wrist_friction_nm` adds dry friction to the wrist's bending
+    # (hysteresis); it is off by default, since its stick-slip makes one step from g·s differ
+    # from g·(one step from s) by up to 1.2 (normalised) below 50 N for the rotations that
+    # floats cannot represent exactly (benchmarks/results/symmetry_one_step_hidden.md).
     hidden_state: bool = False
     hole_error_m: float = field(default=0.03, metadata={"min": 0.0, "max": 0.05})
-    wrist_friction_nm: float = field(default=0.01, metadata={"min": 0.0, "max": 1.0})
+    wrist_friction_nm: float = field(default=0.0, metadata={"min": 0.0, "max": 1.0})
 
     def __post_init__(self) -> None:
         if self.clearance_m <= 0:
