@@ -1,9 +1,9 @@
 """The action of a planar orthogonal map g on the full physical state of the peg-in-hole model.
 
 With G = diag(g, 1) acting on 3-D space: slide-joint triples (positions, velocities, warm-start
-accelerations), the servo targets and the hole's true position are polar vectors (v → G v); the wrist's ball joint turns
-by conjugation (R → G R Gᵀ, i.e. quaternion (w, u) → (w, det(G)·G u)); its angular velocity and
-angular warm-start acceleration are pseudovectors (ω → det(G)·G ω).  A model with the F/T
+accelerations), the servo targets and the hole's true position are polar vectors (v → G v); the
+wrist's ball joint turns by conjugation (R → G R Gᵀ, i.e. quaternion (w, u) → (w, det(G)·G u));
+its angular velocity and angular warm-start acceleration are pseudovectors (ω → det(G)·G ω).  A model with the F/T
 filter's state in `userdata` (the hardware profile) has it moved as well: its forces are vectors,
 its torques pseudovectors.  This is what the generic framework calls to build a transformed
 transition from a simulated one.

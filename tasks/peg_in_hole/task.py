@@ -103,19 +103,23 @@ class PegInHole(base.Task):
     def initialize_episode(self, physics: Physics) -> None:
         """The start of the configured dynamics (module docstring); rotation invariant."""
         config = self._config
-        hole_xy = random_in_disk(self.random, config.hole_error_m if config.hidden_state else 0.0)
+        # `damped` draws no hole error unless it is used, so its episodes start where they did
+        # before the variants existed; `authors` always draws it (its committed runs did).
+        radius = config.hole_error_m if config.hidden_state else 0.0
+        draws_error = config.hidden_state or config.dynamics == "authors"
+        hole_xy = random_in_disk(self.random, radius) if draws_error else np.zeros(2)
         if config.dynamics == "authors":
             hole_xy = hole_xy + random_on_circle(self.random, TOOL_OFFSET_M)
-            place_arm(physics, np.array([0.0, 0.0, REST_HEIGHT_M]))
-            physics.named.data.mocap_pos["hole"][:2] = hole_xy
+            start = np.array([0.0, 0.0, REST_HEIGHT_M])
+        else:
+            start = random_start(self.random, START_RADIUS_M, START_LIFT_M)
+        place_arm(physics, start)
+        physics.named.data.mocap_pos["hole"][:2] = hole_xy
+        if config.dynamics == "authors":
             lift = random_lift(self.random)
             for _ in range(RESET_STEPS):
                 self.before_step(lift, physics)
-                for _ in range(config.n_substeps):
-                    physics.step()
-        else:
-            place_arm(physics, random_start(self.random, START_RADIUS_M, START_LIFT_M))
-            physics.named.data.mocap_pos["hole"][:2] = hole_xy
+                physics.step(config.n_substeps)
         physics.forward()
         self.last_observation = self.get_observation(physics)
 
