@@ -57,7 +57,7 @@ def test_the_default_task_keeps_its_params():
     added = {f.name for f in dataclasses.fields(PegInHoleHardwareConfig)} - default
     assert added == {"backend", "calibration", "step_xy_m", "step_z_m", "allowed_distance_m",
                      "out_of_bounds_penalty", "start_radius_m", "start_height_m", "ft_cutoff_hz",
-                     "safety"}
+                     "ft_sensor", "tare", "safety"}
     assert PegInHoleConfig().max_episode_steps == 200
 
 
@@ -88,6 +88,21 @@ def test_the_sensor_is_before_the_wrist(task):
     hanging = mdl.WRIST_MASS_KG + mdl.FT_MASS_KG + mdl.PEG_MASS_KG
     tare_force = env.physics.data.userdata[6:9]
     np.testing.assert_allclose(tare_force, [0, 0, hanging * 9.81], atol=0.02)   # settled on its stop
+
+
+def test_the_ablations_read_the_sensor_after_the_wrist_or_keep_the_static_load():
+    """`ft_sensor: after_wrist` reads the default task's sensor, which carries only the F/T
+    dummy and the peg; `tare: false` keeps the load at rest in every reading."""
+    after = make_hardware_task(PegInHoleHardwareConfig(part="square", ft_sensor="after_wrist")).make_env(0)
+    after.reset()
+    np.testing.assert_allclose(after.physics.data.userdata[6:9],
+                               [0, 0, (mdl.FT_MASS_KG + mdl.PEG_MASS_KG) * 9.81], atol=0.02)
+    untared = make_hardware_task(PegInHoleHardwareConfig(part="square", tare=False)).make_env(0)
+    ts = untared.reset()
+    hanging = mdl.WRIST_MASS_KG + mdl.FT_MASS_KG + mdl.PEG_MASS_KG
+    np.testing.assert_array_equal(untared.physics.data.userdata[6:], 0.0)
+    np.testing.assert_allclose(ts.observation[3:6] * tsk.FORCE_SCALE_N, [0, 0, hanging * 9.81],
+                               atol=0.02)
 
 
 def test_the_filter_is_a_50_hz_low_pass_at_500_hz():

@@ -142,6 +142,11 @@ def test_a_start_outside_the_workspace_is_refused(backend):
     ({"start_radius_m": 0.09}, "task.params.start_radius_m: starts up to 0.09 m"),
     ({"start_height_m": [0.003, 0.001]}, "task.params.start_height_m: expected [low, high]"),
     ({"backend": "ur"}, "task.params.calibration: backend 'ur' needs a calibration file"),
+    ({"backend": "ur", "calibration": "c.yaml", "ft_sensor": "after_wrist"},
+     "task.params.ft_sensor: a robot's F/T sensor is where it is mounted"),
+    ({"backend": "ur", "calibration": "c.yaml", "tare": False},
+     "task.params.tare: the UR backend always tares at reset"),
+    ({"ft_sensor": "peg"}, "task.params.ft_sensor"),
     ({"safety": {"max_force": 30}}, "task.params.safety.max_force: unknown key, did you mean "
                                     "'max_force_n'?"),
 ])

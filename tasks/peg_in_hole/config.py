@@ -145,6 +145,10 @@ class PegInHoleHardwareConfig(PegInHoleConfig):
     start_radius_m: float = field(default=0.05, metadata={"min": 0.0, "max": 1.0})
     start_height_m: tuple[float, float] = (0.001, 0.003)
     ft_cutoff_hz: float = field(default=50.0, metadata={"gt": 0.0})
+    # Ablations of the protocol, simulation only: the default task's F/T sensor after the wrist
+    # (between the wrist and the peg) instead of the robot's, and no tare at reset.
+    ft_sensor: Literal["before_wrist", "after_wrist"] = "before_wrist"
+    tare: bool = True
     safety: SafetyLimits = field(default_factory=SafetyLimits)
 
     def __post_init__(self) -> None:
@@ -155,6 +159,12 @@ class PegInHoleHardwareConfig(PegInHoleConfig):
         checks = [
             (self.backend != "ur" or self.calibration is not None, "calibration",
              "backend 'ur' needs a calibration file (host, hole_pose; see docs/real-robot.md)"),
+            (self.backend != "ur" or self.ft_sensor == "before_wrist", "ft_sensor",
+             "a robot's F/T sensor is where it is mounted, before the wrist; 'after_wrist' is a "
+             "simulation ablation (backend mujoco)"),
+            (self.backend != "ur" or self.tare, "tare",
+             "the UR backend always tares at reset; tare false is a simulation ablation "
+             "(backend mujoco)"),
             (0.0 <= low <= high, "start_height_m", f"expected [low, high] with 0 ≤ low ≤ high, got "
                                                    f"[{low}, {high}]"),
             (step <= self.safety.max_step_m, "safety.max_step_m",

@@ -32,10 +32,11 @@ class WrenchFilter:
         self.state = state
         self.alpha = smoothing(cutoff_hz, rate_hz)
 
-    def start(self, wrench: np.ndarray) -> None:
-        """At rest after a reset: the filter settles on `wrench`, which becomes the offset."""
+    def start(self, wrench: np.ndarray, tare: bool = True) -> None:
+        """At rest after a reset: the filter settles on `wrench`, which becomes the offset
+        (`tare=False`: no offset, the reading keeps the static load)."""
         self.state[_FILTERED] = wrench
-        self.state[_TARE] = wrench
+        self.state[_TARE] = wrench if tare else 0.0
 
     def update(self, wrench: np.ndarray) -> None:
         self.state[_FILTERED] += self.alpha * (wrench - self.state[_FILTERED])

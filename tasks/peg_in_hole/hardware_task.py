@@ -44,7 +44,8 @@ class PegInHoleHardwareTask(PegInHoleTask):
                 1.0 / mdl.TIMESTEP_S, config.ft_cutoff_hz)
         else:
             backend = MujocoBackend(tsk.make_physics(self.mjcf_model), config.safety,
-                                    config.n_substeps, config.ft_cutoff_hz)
+                                    config.n_substeps, config.ft_cutoff_hz, config.ft_sensor,
+                                    config.tare)
         return HardwareEnv(backend, config, self.geometry.hole.inradius, seed, observation)
 
     def expert(self, seed: int) -> Callable[[dm_env.Environment], np.ndarray] | None:

@@ -1,6 +1,7 @@
 """The simulated robot: the peg-in-hole MuJoCo model behind the RobotBackend protocol.
 
-The F/T sensor is the one before the wrist (`model.add_flange_ft_sensor`), sampled at every
+The F/T sensor is the one before the wrist (`model.add_flange_ft_sensor`), or, as an ablation,
+the default task's one after it (between the wrist and the peg).  It is sampled at every
 physics step (500 Hz) and filtered in the hole frame; the filter's state is MuJoCo `userdata`,
 so saving, restoring or transforming the physics state carries it.  A diverging simulation
 raises dm_control's PhysicsError, as in the default task.
@@ -14,25 +15,34 @@ from symrl.tasks.peg_in_hole import ft_filter, model as mdl, task as tsk
 from symrl.tasks.peg_in_hole.safety import SafetyGuard, SafetyLimits
 
 
+# the F/T site behind each `ft_sensor` setting (model.py names its sensors <site>_force, _torque)
+SENSOR_SITES = {"before_wrist": "ft_flange", "after_wrist": "ft"}
+
+
 class MujocoBackend:
-    """A RobotBackend on one Physics of a model that has the flange F/T sensor."""
+    """A RobotBackend on one Physics of a model that has the flange F/T sensor.
+
+    sensor: a key of SENSOR_SITES; tare: zero the reading at each reset, as the robot does.
+    """
 
     def __init__(self, physics: tsk.Physics, limits: SafetyLimits, n_substeps: int,
-                 cutoff_hz: float) -> None:
+                 cutoff_hz: float, sensor: str = "before_wrist", tare: bool = True) -> None:
         self.physics = physics
         self.guard = SafetyGuard(limits, self.emergency_stop)
         self._n_substeps = n_substeps
+        self._tare = tare
         m = physics.model
-        self._site = m.name2id("ft_flange", "site")
-        self._force_adr = m.sensor_adr[m.name2id("ft_flange_force", "sensor")]
-        self._torque_adr = m.sensor_adr[m.name2id("ft_flange_torque", "sensor")]
+        site = SENSOR_SITES[sensor]
+        self._site = m.name2id(site, "site")
+        self._force_adr = m.sensor_adr[m.name2id(f"{site}_force", "sensor")]
+        self._torque_adr = m.sensor_adr[m.name2id(f"{site}_torque", "sensor")]
         self._flange_qpos = m.jnt_qposadr[[m.name2id(j, "joint") for j in mdl.FLANGE_JOINTS]]
         self._filter = ft_filter.WrenchFilter(physics.data.userdata, cutoff_hz, 1.0 / m.opt.timestep)
 
     def reset(self, tip_m: np.ndarray) -> None:
         self.guard.check_target(tip_m)
         tsk.place_arm(self.physics, tip_m)
-        self._filter.start(self._sensor_wrench())
+        self._filter.start(self._sensor_wrench(), self._tare)
         self.guard.rearm()
 
     def move_tip(self, delta_m: np.ndarray) -> None:
