@@ -185,6 +185,39 @@ def table(runs: Sequence[Path]) -> list[str]:
     return lines
 
 
+def variant_table(runs: Sequence[Path], keys: Sequence[str]) -> list[str]:
+    """One markdown row per agent, one column per combination of the dotted `keys`' values (a
+    task variant, say): what each variant changes, agent by agent.  A cell is the mean success
+    over all evaluations ± its std over seeds, the success at the end (mean over seeds) and the
+    number of seeds.  A cell pools its runs whatever else differs, so give it the runs of one
+    comparison (one part, one budget)."""
+    cells: dict[tuple[str, tuple], list[tuple[float, float]]] = defaultdict(list)
+    for run in runs:
+        record = rundir.read_spec(run)
+        flat = _leaves(record["spec"])
+        rows = rundir.read_metrics(run)
+        variant = tuple(str(flat.get(key, ABSENT)) for key in keys)
+        cells[record["spec"]["agent"]["name"], variant].append(
+            (success_area(rows), rows[-1]["success_rate"]))
+    agents = sorted({agent for agent, _ in cells})
+    variants = sorted({variant for _, variant in cells})
+    names = [", ".join(f"{key.rsplit('.', 1)[-1]}={value}" for key, value in zip(keys, variant))
+             for variant in variants]
+    lines = [f"| agent | {' | '.join(names)} |", "|---|" + "---|" * len(variants)]
+    for agent in agents:
+        row = []
+        for variant in variants:
+            found = cells.get((agent, variant))
+            if not found:
+                row.append(ABSENT)
+                continue
+            areas, ends = np.array(found).T
+            row.append(f"{np.mean(areas):.0%} ± {np.std(areas):.0%} (end {np.mean(ends):.0%}, "
+                       f"{len(found)} seed{'s' if len(found) > 1 else ''})")
+        lines.append(f"| {agent} | {' | '.join(row)} |")
+    return lines
+
+
 def seed_table(runs: Sequence[Path], threshold: float = 0.9) -> list[str]:
     """One markdown row per run: when it first reached `threshold` success (env steps and the
     run's wall time then, phase 1 included), its success and episode length at the last

@@ -139,9 +139,13 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 
 def cmd_table(args: argparse.Namespace) -> int:
-    from symrl.analysis import expand_run_dirs, seed_table, table
+    from symrl.analysis import expand_run_dirs, seed_table, table, variant_table
     runs = expand_run_dirs(args.runs)
-    print("\n".join(seed_table(runs) if args.seeds else table(runs)))
+    if args.by:
+        lines = variant_table(runs, args.by)
+    else:
+        lines = seed_table(runs) if args.seeds else table(runs)
+    print("\n".join(lines))
     return 0
 
 
@@ -249,8 +253,12 @@ def build_parser() -> argparse.ArgumentParser:
                         description="Mean episode length over the last evaluations, beside the demos', "
                                     "and the success over all evaluations (mean ± std over seeds).")
     tb.add_argument("runs", nargs="+", help="run directories, exported runs or folders of either")
-    tb.add_argument("--seeds", action="store_true",
-                    help="one markdown row per run instead: first ≥ 90 %% success, the end, wall time")
+    mode = tb.add_mutually_exclusive_group()
+    mode.add_argument("--seeds", action="store_true",
+                      help="one markdown row per run instead: first ≥ 90 %% success, the end, wall time")
+    mode.add_argument("--by", action="append", metavar="KEY",
+                      help="one row per agent, one column per value of this dotted spec key "
+                           "(repeatable), e.g. --by task.params.dynamics: what a variant changes")
     ex = sub.add_parser("export", help="copy finished runs into a results folder (CSV, spec, demos)",
                         description="Write each finished run's metrics, resolved spec and demo "
                                     "statistics as PREFIX_<agent>_seed<k>.csv, _spec.yaml and "

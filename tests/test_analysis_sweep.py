@@ -195,3 +195,24 @@ def test_runs_whose_specs_differ_beyond_the_seed_are_separate_curves_named_by_th
         ("square", "sac_state [task.params.force_penalty=0.0]"): 1,
         ("square", "sac_state [task.params.force_penalty=0.1]"): 2,
         ("square", "sac_state [task.params.force_penalty=–]"): 1}
+
+
+def test_the_variant_table_has_a_row_per_agent_and_a_column_per_variant(tmp_path, capsys):
+    for name, agent, dynamics, success in (("a", "rsac", "authors", [0.0, 0.5, 1.0]),
+                                           ("b", "rsac", "authors", [0.0, 0.0, 0.5]),
+                                           ("c", "rsac", "damped", [0.0, 1.0, 1.0]),
+                                           ("d", "sac_obs", "damped", [0.0, 0.0, 0.0])):
+        run = tmp_path / name
+        fake_run(run, agent, [0, 100, 200], success)
+        (run / rundir.SPEC_FILE).write_text(
+            f"spec: {{agent: {{name: {agent}}}, task: {{params: {{dynamics: {dynamics}}}}}, "
+            "train: {env_steps: 200}}\nsource: specs/square.yaml\n")
+    older = tmp_path / "e"                 # made before the key existed
+    fake_run(older, "sac_obs", [0, 200], [0.0, 1.0])
+    assert main(["table", str(tmp_path), "--by", "task.params.dynamics"]) == 0
+    assert capsys.readouterr().out.splitlines() == [
+        "| agent | dynamics=authors | dynamics=damped | dynamics=– |", "|---|---|---|---|",
+        "| rsac | 33% ± 17% (end 75%, 2 seeds) | 67% ± 0% (end 100%, 1 seed) | – |",
+        "| sac_obs | – | 0% ± 0% (end 0%, 1 seed) | 50% ± 0% (end 100%, 1 seed) |"]
+    with pytest.raises(SystemExit):
+        main(["table", str(tmp_path), "--by", "task.params.dynamics", "--seeds"])
