@@ -119,6 +119,30 @@ def test_the_authors_wrist_is_preloaded_and_stiff_in_compression():
     assert stiff / force < 0.5 * soft / soft_force   # 86 against 223 µm/N when written
 
 
+def _tilt_deg_under_1_n_sideways(**params) -> float:
+    """The peg's tilt after a 1 N sideways push at its end, the flange held in free air."""
+    env = _task(**params).make_env(0)
+    env.reset()
+    physics = env.physics
+    tsk.place_arm(physics, np.array([0.0, 0.0, 0.1]))
+    for _ in range(10):
+        env.step(np.zeros(3))
+    peg = physics.model.name2id("peg", "body")
+    lever = physics.site_pos("peg_end") - physics.data.xpos[peg]
+    physics.data.xfrc_applied[peg, :3] = (1.0, 0.0, 0.0)
+    physics.data.xfrc_applied[peg, 3:] = np.cross(lever, (1.0, 0.0, 0.0))
+    for _ in range(20):
+        env.step(np.zeros(3))
+    return float(np.degrees(np.arccos(abs(physics.site_rot("peg_end")[2, 2]))))
+
+
+def test_the_wrist_bend_stiffness_sets_the_tilt_and_a_stiffer_one_tilts_like_the_reference():
+    """2·k·r² of the reference's springs tilts the peg 13.6°/N; their simulator's preloaded
+    adapter tilts it 1-4°/N, which 2.8 N·m/rad reaches (the hardware ablation's value)."""
+    assert 12.0 < _tilt_deg_under_1_n_sideways() < 15.0
+    assert 1.0 < _tilt_deg_under_1_n_sideways(wrist_bend_nm_per_rad=2.8) < 4.0
+
+
 def test_the_authors_arm_pushes_at_most_its_force_limit():
     env = _task().make_env(0)
     env.reset()

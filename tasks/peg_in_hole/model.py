@@ -33,7 +33,6 @@ SERVO_KP_N_PER_M = 6250.0            # ω_n = 25 rad/s: the flange lags its targ
 SERVO_KV_NS_PER_M = 500.0            # critically damped
 WRIST_K_N_PER_M = 4000.0             # reference: five 800 N/m springs
 WRIST_C_NS_PER_M = 62.5              # reference: five 12.5 N·s/m dampers
-WRIST_BEND_K_NM_PER_RAD = 0.64       # reference: 2·k·r², r = 2 cm
 WRIST_BEND_C_NMS_PER_RAD = 0.01      # reference: 2·c·r²
 WRIST_PRELOAD_N = 5.8               # reference: the adapter pressed onto the flange
 WRIST_MASS_KG = 0.01                 # the adapter
@@ -169,7 +168,7 @@ def build_mjcf(config: PegInHoleConfig, geo: Geometry) -> mjcf.RootElement:
         wrist_z = wrist.find("joint", "wrist_z")
         wrist_z.range, wrist_z.limited = (-0.05, 0.0), True
         wrist_z.springref = WRIST_PRELOAD_N / WRIST_K_N_PER_M
-    wrist.add("joint", name=WRIST_BALL, type="ball", stiffness=WRIST_BEND_K_NM_PER_RAD,
+    wrist.add("joint", name=WRIST_BALL, type="ball", stiffness=config.wrist_bend_nm_per_rad,
               damping=WRIST_BEND_C_NMS_PER_RAD,
               frictionloss=config.wrist_friction_nm if config.hidden_state else 0.0)
     wrist.add("geom", name="adapter", type="sphere", size=(0.008,), contype=0, conaffinity=0,
