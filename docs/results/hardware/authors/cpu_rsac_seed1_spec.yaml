@@ -19,6 +19,7 @@ spec:
       hidden_state: false
       hole_error_m: 0.03
       wrist_friction_nm: 0.0
+      wrist_bend_nm_per_rad: 0.64
       backend: mujoco
       calibration: null
       step_xy_m: 0.01
@@ -30,6 +31,8 @@ spec:
       - 0.001
       - 0.003
       ft_cutoff_hz: 50.0
+      ft_sensor: before_wrist
+      tare: true
       safety:
         max_force_n: 40.0
         workspace_radius_m: 0.1
