@@ -9,6 +9,7 @@ is the target that the `authors` dynamics are matched against.
     python benchmarks/memoryless_baseline.py table -n 100 [--variant damped|authors|hidden]
     python benchmarks/memoryless_baseline.py grid -n 20 --fresh 100 --variant hidden
     python benchmarks/memoryless_baseline.py all -n 100 --out benchmarks/results/pomdp.md
+    python benchmarks/memoryless_baseline.py table -n 100 --param wrist_bend_nm_per_rad=2.8
 
 `all` writes the controller table of every variant, the best controller of a grid on the
 hidden-state variant, and what defines each variant (benchmarks/variant_properties.py).
@@ -24,6 +25,8 @@ import time
 from dataclasses import dataclass, replace
 
 import numpy as np
+import yaml
+
 import report
 import variant_properties as props
 
@@ -172,8 +175,13 @@ def main() -> None:
     parser.add_argument("--fresh", type=int, default=100, help="episodes to score a grid's best on")
     parser.add_argument("--variant", choices=tuple(VARIANTS),
                         help="one variant (default: authors; every variant for `all`)")
+    parser.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
+                        help="a task param on top of every variant's, e.g. wrist_bend_nm_per_rad=2.8")
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
+    extra = {key: yaml.safe_load(value) for key, value in (p.split("=", 1) for p in args.param)}
+    for name in VARIANTS:
+        VARIANTS[name] = {**VARIANTS[name], **extra}
     t0 = time.perf_counter()
     lines = HEADER + [f"Command: `python benchmarks/memoryless_baseline.py {' '.join(sys.argv[1:])}`  ",
                       f"Machine: {report.cpu_model()}, {platform.system()}, Python "
