@@ -12,6 +12,7 @@ import numpy as np
 
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import task as tsk
+from symrl.tasks.peg_in_hole.probes import push_peg_end
 
 PROBE_FORCE_N = 1.0
 
@@ -23,29 +24,10 @@ def compliance(config: PegInHoleConfig) -> dict[str, float]:
     """
     env = make_task(config).make_env(0)
     env.reset()
-    physics = env.physics
-    out = {}
-    for name, direction in (("side", np.array([1.0, 0.0, 0.0])), ("up", np.array([0.0, 0.0, 1.0]))):
-        tsk.place_arm(physics, np.array([0.0, 0.0, 0.1]))
-        physics.data.mocap_pos[:] = 0.0
-        for _ in range(10):   # settle, then push
-            env.step(np.zeros(3))
-        rest_end = physics.site_pos("peg_end")
-        peg = physics.model.name2id("peg", "body")
-        end, body = physics.site_pos("peg_end"), physics.data.xpos[peg]
-        physics.data.xfrc_applied[peg, :3] = PROBE_FORCE_N * direction
-        physics.data.xfrc_applied[peg, 3:] = np.cross(end - body, PROBE_FORCE_N * direction)
-        for _ in range(20):
-            env.step(np.zeros(3))
-        moved = (physics.site_pos("peg_end") - rest_end) * 1000.0
-        axis = physics.site_rot("peg_end")[:, 2]
-        physics.data.xfrc_applied[:] = 0.0
-        if name == "side":
-            out["side_mm_per_n"] = float(moved[0]) / PROBE_FORCE_N
-            out["tilt_deg_per_n"] = float(np.degrees(np.arccos(abs(axis[2])))) / PROBE_FORCE_N
-        else:
-            out["up_mm_per_n"] = float(moved[2]) / PROBE_FORCE_N
-    return out
+    side, tilt = push_peg_end(env, np.array([PROBE_FORCE_N, 0.0, 0.0]))
+    up, _ = push_peg_end(env, np.array([0.0, 0.0, PROBE_FORCE_N]))
+    return {"side_mm_per_n": 1e3 * float(side[0]) / PROBE_FORCE_N,
+            "tilt_deg_per_n": tilt / PROBE_FORCE_N, "up_mm_per_n": 1e3 * float(up[2]) / PROBE_FORCE_N}
 
 
 def peg_end_offsets(config: PegInHoleConfig, controller, n: int, seed0: int = 1000) -> dict[str, float]:

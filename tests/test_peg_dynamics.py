@@ -13,6 +13,7 @@ import pytest
 
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import model as mdl, task as tsk
+from symrl.tasks.peg_in_hole.probes import push_peg_end
 from symrl.testing import assert_task_symmetry
 
 
@@ -123,17 +124,7 @@ def _tilt_deg_under_1_n_sideways(**params) -> float:
     """The peg's tilt after a 1 N sideways push at its end, the flange held in free air."""
     env = _task(**params).make_env(0)
     env.reset()
-    physics = env.physics
-    tsk.place_arm(physics, np.array([0.0, 0.0, 0.1]))
-    for _ in range(10):
-        env.step(np.zeros(3))
-    peg = physics.model.name2id("peg", "body")
-    lever = physics.site_pos("peg_end") - physics.data.xpos[peg]
-    physics.data.xfrc_applied[peg, :3] = (1.0, 0.0, 0.0)
-    physics.data.xfrc_applied[peg, 3:] = np.cross(lever, (1.0, 0.0, 0.0))
-    for _ in range(20):
-        env.step(np.zeros(3))
-    return float(np.degrees(np.arccos(abs(physics.site_rot("peg_end")[2, 2]))))
+    return push_peg_end(env, np.array([1.0, 0.0, 0.0]))[1]
 
 
 def test_the_wrist_bend_stiffness_sets_the_tilt_and_a_stiffer_one_tilts_like_the_reference():
