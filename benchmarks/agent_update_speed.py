@@ -21,6 +21,7 @@ from typing import Callable
 import jax
 import numpy as np
 import report
+from symrl.hugepages import reexec_with_huge_pages
 
 from symrl import profiles as symrl_profiles
 from symrl.api import Batch, Spaces
@@ -137,6 +138,7 @@ def main() -> None:
     parser.add_argument("--seeds", default="1", help="with --interleave: numbers of seeds to vmap "
                         "one update over, e.g. 1,2,4 (does one process for several seeds pay?)")
     args = parser.parse_args()
+    reexec_with_huge_pages()   # as `symrl run` does; SYMRL_HUGE_PAGES=0 measures without
     profiles = list(PROFILES) if args.profile == "all" else [args.profile]
     print(f"{report.cpu_model()}; jax {jax.__version__}, devices {jax.devices()}")
     if args.interleave:

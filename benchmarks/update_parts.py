@@ -25,6 +25,7 @@ import optax
 
 import agent_update_speed as aus
 import report
+from symrl.hugepages import reexec_with_huge_pages
 from symrl.agents import sac_losses as L
 
 
@@ -81,6 +82,7 @@ def main() -> None:
     parser.add_argument("--agents", default="rsac,rsac_aug_aux")
     parser.add_argument("--repeats", type=int, default=10)
     args = parser.parse_args()
+    reexec_with_huge_pages()   # as `symrl run` does; SYMRL_HUGE_PAGES=0 measures without
     print(f"{report.cpu_model()}; jax {jax.__version__}; profile {args.profile}")
     print("| agent | part | ms | share of the whole update |\n|---|---|---:|---:|")
     for name in args.agents.split(","):

@@ -7,6 +7,8 @@ Each round times the reference (`run.sh --threads 1`: RSAC and RSAC-Aug-Aux, 32 
 episodes, FxyR4) and then symrl's paper-profile RSAC, RSAC-Aug-Aux and RSAC-Equi with one XLA
 thread (benchmarks/agent_update_speed.py).  Rounds alternate the two, so a change in the
 machine's load shows up as a difference between rounds, not as a difference between the tools.
+symrl runs as `symrl run` does, with malloc asking for huge pages (symrl/hugepages.py); the
+reference is timed both as it ships and with the same setting, so the ratio to either is shown.
 """
 
 from __future__ import annotations
@@ -25,19 +27,22 @@ from pathlib import Path  # noqa: E402
 
 import agent_update_speed  # noqa: E402
 import report  # noqa: E402
+from symrl.hugepages import TUNABLE, reexec_with_huge_pages  # noqa: E402
 
 # symrl agent -> the reference harness's name for the same algorithm
 PAIRS = {"rsac": "normal", "rsac_aug_aux": "aug-aux"}
 EQUI = "rsac_equi"
 
 
-def reference_ms(reference: Path, iters: int) -> dict[str, float]:
+def reference_ms(reference: Path, iters: int, huge_pages: bool) -> dict[str, float]:
     """Median ms per update of each reference agent (one thread, T = 200, B = 32)."""
+    tunables = [t for t in os.environ.get("GLIBC_TUNABLES", "").split(":") if t and t != TUNABLE]
+    env = dict(os.environ, GLIBC_TUNABLES=":".join(tunables + [TUNABLE] * huge_pages))
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "ref.json"
         subprocess.run([str(reference / "run.sh"), "--threads", "1", "--iters", str(iters),
                         "--T", "200", "--agents", *PAIRS.values(), "--json", str(out)],
-                       check=True, stdout=subprocess.DEVNULL)
+                       check=True, stdout=subprocess.DEVNULL, env=env)
         results = json.loads(out.read_text())["results"]
     return {r["agent"]: 1e3 * r["median_s"] for r in results}
 
@@ -58,17 +63,22 @@ def main() -> None:
     parser.add_argument("--reference", type=Path, default=Path("../shared/reference-bench"))
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results/update_vs_reference.md"))
     args = parser.parse_args()
-    lines = ["| round | started (UTC) | load 1/5/15 min | agent | reference ms | symrl ms | "
-             "symrl / reference |", "|---|---|---|---|---:|---:|---:|"]
+    reexec_with_huge_pages()
+    lines = ["| round | started (UTC) | load 1/5/15 min | agent | reference ms (as shipped; "
+             "huge pages) | symrl ms | symrl / reference (as shipped; huge pages) |",
+             "|---|---|---|---|---:|---:|---:|"]
     for k in range(1, args.rounds + 1):
         started, load = datetime.datetime.now(datetime.UTC).strftime("%H:%M"), load_average()
-        ref = reference_ms(args.reference, args.iters)
+        shipped = reference_ms(args.reference, args.iters, huge_pages=False)
+        huge = reference_ms(args.reference, args.iters, huge_pages=True)
         ours = symrl_ms(args.iters)
         for name, ref_name in PAIRS.items():
-            lines.append(f"| {k} | {started} | {load} | {name} | {ref[ref_name]:.0f} | "
-                         f"{ours[name]:.0f} | {ours[name] / ref[ref_name]:.2f} |")
+            lines.append(f"| {k} | {started} | {load} | {name} | {shipped[ref_name]:.0f}; "
+                         f"{huge[ref_name]:.0f} | {ours[name]:.0f} | "
+                         f"{ours[name] / shipped[ref_name]:.2f}; {ours[name] / huge[ref_name]:.2f} |")
         lines.append(f"| {k} | {started} | {load} | {EQUI} | – | {ours[EQUI]:.0f} | "
-                     f"{ours[EQUI] / ref[PAIRS['rsac']]:.2f} of reference RSAC |")
+                     f"{ours[EQUI] / shipped[PAIRS['rsac']]:.2f}; "
+                     f"{ours[EQUI] / huge[PAIRS['rsac']]:.2f} of reference RSAC |")
         print("\n".join(lines[-3:]), flush=True)
     header = [f"Measured {datetime.date.today()} on {platform.machine()} ({report.cpu_model()}), "
               f"{os.cpu_count()} cores, "

@@ -12,6 +12,7 @@ from typing import Callable, Sequence
 import sympy as sp
 
 from symrl.errors import SymrlError
+from symrl.hugepages import reexec_with_huge_pages
 
 EXIT_USER_ERROR = 2
 
@@ -290,8 +291,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+# commands whose time is jitted updates: worth restarting once for huge pages
+HEAVY_COMMANDS = frozenset({"run", "sweep"})
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if argv is None and args.command in HEAVY_COMMANDS:
+        reexec_with_huge_pages()
     try:
         return args.func(args)
     except SymrlError as exc:
