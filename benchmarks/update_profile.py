@@ -1,0 +1,109 @@
+"""Where a compiled update's time goes on this CPU: XLA's per-op profile, and the kernel's share.
+
+    python benchmarks/update_profile.py [--agent rsac] [--profile paper] [--updates 3] [--top 25]
+    SYMRL_HUGE_PAGES=0 python benchmarks/update_profile.py …   (malloc as it ships, for the faults)
+
+It compiles the update with the optimised HLO dumped to a temporary folder, runs it under jax's
+profiler and sums the time of each top-level XLA op (a `while` is one LSTM scan, its body
+included; ops inside a loop are not counted twice), labelled with the op's shape and the jax
+source op it came from.  It also counts page faults and system time per update (getrusage):
+they are time that no op shows, spent in the kernel.  Run it on a quiet core.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ["XLA_FLAGS"] = "--xla_cpu_multi_thread_eigen=false"
+
+import argparse  # noqa: E402
+import collections  # noqa: E402
+import re  # noqa: E402
+import resource  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+# not a profile of the run's ops: the executor's own spans, which contain them
+WRAPPERS = ("ThunkExecutor", "Threadpool", "H2D")
+OP_LINE = re.compile(r'\s*(?:ROOT )?%?([\w.\-]+) = (\S+) .*?op_name="([^"]+)"')
+
+
+def op_sources(dump: Path) -> dict[str, tuple[str, str]]:
+    """HLO op name → (shape, jax op_name) from the update's optimised HLO dump."""
+    hlo = max(dump.glob("*jit__update.cpu_after_optimizations.txt"), key=lambda p: p.stat().st_size)
+    return {m.group(1): (m.group(2), m.group(3))
+            for m in map(OP_LINE.match, hlo.read_text().splitlines()) if m}
+
+
+def top_level_ns(events) -> collections.Counter:
+    """Nanoseconds per op name over events that no other (non-wrapper) event contains."""
+    spans = sorted((e.start_ns, e.start_ns + e.duration_ns, e.name) for e in events
+                   if not e.name.startswith(WRAPPERS))
+    total, end = collections.Counter(), -1
+    for start, stop, name in spans:
+        if start >= end:
+            total[name] += stop - start
+            end = stop
+    return total
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--agent", default="rsac")
+    parser.add_argument("--profile", choices=("cpu", "paper"), default="paper")
+    parser.add_argument("--updates", type=int, default=3)
+    parser.add_argument("--top", type=int, default=25)
+    args = parser.parse_args()
+    from symrl.hugepages import reexec_with_huge_pages
+    reexec_with_huge_pages()
+    dump = Path(tempfile.mkdtemp())
+    os.environ["XLA_FLAGS"] += f" --xla_dump_to={dump} --xla_dump_hlo_as_text"
+    import jax
+    from jax._src.lib import _profile_data
+    import agent_update_speed as aus
+    import report
+
+    update = aus.compiled_update(args.agent, args.profile)[2]
+    update()
+    update()
+    before, t0 = resource.getrusage(resource.RUSAGE_SELF), time.perf_counter()
+    for _ in range(args.updates):
+        update()
+    wall = (time.perf_counter() - t0) / args.updates
+    after = resource.getrusage(resource.RUSAGE_SELF)
+    trace = Path(tempfile.mkdtemp())
+    jax.profiler.start_trace(str(trace))
+    for _ in range(args.updates):
+        update()
+    jax.profiler.stop_trace()
+    profile = _profile_data.ProfileData.from_file(str(next(trace.rglob("*.xplane.pb"))))
+    per_op = collections.Counter()
+    for plane in profile.planes:
+        for line in plane.lines:
+            if "XLA" in line.name:        # XLA's threads, not the Python trace
+                per_op.update(top_level_ns(line.events))
+    sources = op_sources(dump)
+    scale = 1e-6 / args.updates
+    kinds = collections.Counter()
+    for name, ns in per_op.items():
+        kinds[re.sub(r"[.\d]+$", "", name)] += ns
+    print(f"{report.cpu_model()}; jax {jax.__version__}; {args.agent}, {args.profile} profile; "
+          f"GLIBC_TUNABLES={os.environ.get('GLIBC_TUNABLES', '')!r}")
+    print(f"\nper update: {1e3 * wall:.1f} ms wall, "
+          f"{(after.ru_minflt - before.ru_minflt) / args.updates:,.0f} page faults, "
+          f"{1e3 * (after.ru_stime - before.ru_stime) / args.updates:.1f} ms system time, "
+          f"{1e3 * (after.ru_utime - before.ru_utime) / args.updates:.1f} ms user time; "
+          f"ops profiled: {sum(per_op.values()) * scale:.1f} ms\n")
+    print("| op kind | ms per update |\n|---|---:|")
+    for kind, ns in kinds.most_common(12):
+        print(f"| {kind} | {ns * scale:.1f} |")
+    print("\n| op | ms per update | shape | from |\n|---|---:|---|---|")
+    for name, ns in per_op.most_common(args.top):
+        shape, source = sources.get(name, ("", ""))
+        print(f"| {name} | {ns * scale:.1f} | `{shape}` | {source.removeprefix('jit(_update)/')} |")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
