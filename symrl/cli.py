@@ -12,6 +12,7 @@ from typing import Callable, Sequence
 import sympy as sp
 
 from symrl.errors import SymrlError
+from symrl.compile_cache import enable_compile_cache
 from symrl.hugepages import reexec_with_huge_pages
 
 EXIT_USER_ERROR = 2
@@ -299,6 +300,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if argv is None and args.command in HEAVY_COMMANDS:
         reexec_with_huge_pages()
+    if argv is None and args.command in HEAVY_COMMANDS | {"eval"}:
+        enable_compile_cache()
     try:
         return args.func(args)
     except SymrlError as exc:

@@ -13,10 +13,12 @@ import re
 from dataclasses import dataclass
 from typing import Any, Sequence
 
+from symrl.compile_cache import CACHE_ENV
 from symrl.errors import SpecError
 
 
-PASSED_ENV = ("SYMRL_PLUGINS", "PYTHONPATH", "MUJOCO_GL")  # what Ray workers must see too
+# what Ray workers must see too: plugins, the compile cache, malloc's huge pages
+PASSED_ENV = ("SYMRL_PLUGINS", "PYTHONPATH", "MUJOCO_GL", *CACHE_ENV, "GLIBC_TUNABLES")
 
 
 @dataclass(frozen=True)
