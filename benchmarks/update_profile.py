@@ -6,8 +6,9 @@
 It compiles the update with the optimised HLO dumped to a temporary folder, runs it under jax's
 profiler and sums the time of each top-level XLA op (a `while` is one LSTM scan, its body
 included; ops inside a loop are not counted twice), labelled with the op's shape and the jax
-source op it came from.  It also counts page faults and system time per update (getrusage):
-they are time that no op shows, spent in the kernel.  Run it on a quiet core.
+source op it came from.  It also counts page faults and system time per update (getrusage),
+time that no op shows, spent in the kernel, as the runner calls the update: a new batch each
+time, the state threaded through.  Run it on a quiet core.
 """
 
 from __future__ import annotations
@@ -49,6 +50,30 @@ def top_level_ns(events) -> collections.Counter:
     return total
 
 
+def faults_per_update(name: str, profile: str, updates: int) -> tuple[float, float, float, float]:
+    """(ms wall, page faults, ms system, ms user) per update, called as the runner calls it."""
+    import jax
+    import agent_update_speed as aus
+    config_cls, factory = aus.AGENTS[name]
+    config = aus.profile_config(config_cls, profile)
+    spaces = aus.peg_spaces()
+    agent = factory(config, spaces)
+    state = agent.init(jax.random.PRNGKey(0))
+    batches = [aus.random_batch(spaces, config.batch_size, config.seq_len, seed=k) for k in range(4)]
+    for batch in batches[:2]:
+        state, metrics = agent.update(state, batch)
+        jax.block_until_ready(metrics)
+    before, t0 = resource.getrusage(resource.RUSAGE_SELF), time.perf_counter()
+    for k in range(updates):
+        state, metrics = agent.update(state, batches[k % len(batches)])
+        jax.block_until_ready(metrics)
+    wall = (time.perf_counter() - t0) / updates
+    after = resource.getrusage(resource.RUSAGE_SELF)
+    return (1e3 * wall, (after.ru_minflt - before.ru_minflt) / updates,
+            1e3 * (after.ru_stime - before.ru_stime) / updates,
+            1e3 * (after.ru_utime - before.ru_utime) / updates)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--agent", default="rsac")
@@ -65,14 +90,9 @@ def main() -> None:
     import agent_update_speed as aus
     import report
 
+    wall_ms, faults, system_ms, user_ms = faults_per_update(args.agent, args.profile, args.updates)
     update = aus.compiled_update(args.agent, args.profile)[2]
     update()
-    update()
-    before, t0 = resource.getrusage(resource.RUSAGE_SELF), time.perf_counter()
-    for _ in range(args.updates):
-        update()
-    wall = (time.perf_counter() - t0) / args.updates
-    after = resource.getrusage(resource.RUSAGE_SELF)
     trace = Path(tempfile.mkdtemp())
     jax.profiler.start_trace(str(trace))
     for _ in range(args.updates):
@@ -91,11 +111,9 @@ def main() -> None:
         kinds[re.sub(r"[.\d]+$", "", name)] += ns
     print(f"{report.cpu_model()}; jax {jax.__version__}; {args.agent}, {args.profile} profile; "
           f"GLIBC_TUNABLES={os.environ.get('GLIBC_TUNABLES', '')!r}")
-    print(f"\nper update: {1e3 * wall:.1f} ms wall, "
-          f"{(after.ru_minflt - before.ru_minflt) / args.updates:,.0f} page faults, "
-          f"{1e3 * (after.ru_stime - before.ru_stime) / args.updates:.1f} ms system time, "
-          f"{1e3 * (after.ru_utime - before.ru_utime) / args.updates:.1f} ms user time; "
-          f"ops profiled: {sum(per_op.values()) * scale:.1f} ms\n")
+    print(f"\nper update, as the runner calls it: {wall_ms:.1f} ms wall, {faults:,.0f} page faults, "
+          f"{system_ms:.1f} ms system time, {user_ms:.1f} ms user time; "
+          f"ops profiled (one batch, repeated): {sum(per_op.values()) * scale:.1f} ms\n")
     print("| op kind | ms per update |\n|---|---:|")
     for kind, ns in kinds.most_common(12):
         print(f"| {kind} | {ns * scale:.1f} |")
