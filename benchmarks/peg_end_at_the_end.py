@@ -8,6 +8,9 @@ on the plate by friction while the soft wrist bends. This prints, per run, the m
 failed episodes' last states of the tip's and the peg end's distances from the hole's axis,
 the peg end's height above the plate and the force the agent sees, and the share of failed
 episodes whose tip is within 2 mm of the axis while the peg end is more than 5 mm off it.
+With `hidden_state` the hole is not where the robot believes: two more columns give the tip's
+distance from the believed hole centre and the true hole's, so a policy that goes to the
+believed centre and stops (tip near it, the hole's error left over) shows as such.
 """
 
 from __future__ import annotations
@@ -34,7 +37,8 @@ def last_states(run_dir: str, episodes: int, seed: int) -> tuple[int, list[dict[
         physics = env.physics
         tip, end = physics.site_in_hole("arm_tip"), physics.site_in_hole("peg_end")
         seen.update(tip=float(np.hypot(*tip[:2])), end=float(np.hypot(*end[:2])),
-                    height=float(end[2]))
+                    height=float(end[2]), believed=float(np.hypot(*physics.site_pos("arm_tip")[:2])),
+                    hole=float(np.hypot(*physics.hole_pos()[:2])))
 
     wins, failed = 0, []
     for _ in range(episodes):
@@ -55,14 +59,16 @@ def main() -> None:
     args = parser.parse_args()
     print(f"| run | successes | failed: tip off axis (mm) | peg end off axis (mm) | peg end above "
           f"the plate (mm) | force (N) | tip ≤ {TIP_ON_AXIS_M * 1e3:.0f} mm, peg end > "
-          f"{PEG_OFF_AXIS_M * 1e3:.0f} mm |\n|---|---:|---:|---:|---:|---:|---:|")
+          f"{PEG_OFF_AXIS_M * 1e3:.0f} mm | tip off the believed centre (mm) | hole off the "
+          f"believed centre (mm) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for run in args.runs:
         wins, failed = last_states(run, args.n, args.seed)
         med = {key: np.median([f[key] for f in failed]) if failed else float("nan")
-               for key in ("tip", "end", "height", "force")}
+               for key in ("tip", "end", "height", "force", "believed", "hole")}
         stuck = sum(f["tip"] <= TIP_ON_AXIS_M and f["end"] > PEG_OFF_AXIS_M for f in failed)
         print(f"| {run} | {wins}/{args.n} | {1e3 * med['tip']:.1f} | {1e3 * med['end']:.1f} | "
-              f"{1e3 * med['height']:.1f} | {med['force']:.1f} | {stuck}/{len(failed)} |", flush=True)
+              f"{1e3 * med['height']:.1f} | {med['force']:.1f} | {stuck}/{len(failed)} | "
+              f"{1e3 * med['believed']:.1f} | {1e3 * med['hole']:.1f} |", flush=True)
 
 
 if __name__ == "__main__":
