@@ -74,7 +74,24 @@ def _leaves(tree: Any, prefix: str = "") -> dict[str, Any]:
     return out
 
 
-def curves(runs: Sequence[Path], metric: str = "success_rate") -> dict[tuple[str, str], Curve]:
+def read_runs(runs: Sequence[Path], budget: int | None = None) -> list[tuple[dict, list[dict]]]:
+    """Each run's spec record and evaluations; with `budget`, as a run with that budget would
+    have them: evaluations up to the first at or past it, `train.env_steps` lowered to it.  So
+    a run extended past a budget (20k → 40k) compares with its peers at the old one."""
+    out = []
+    for run in runs:
+        record, rows = rundir.read_spec(run), rundir.read_metrics(run)
+        if budget is not None and rundir.budget(record["spec"]) > budget:
+            end = next((i for i, r in enumerate(rows) if r["env_steps"] >= budget), len(rows) - 1)
+            rows = rows[:end + 1]
+            spec = {**record["spec"], "train": {**record["spec"]["train"], "env_steps": budget}}
+            record = {**record, "spec": spec}
+        out.append((record, rows))
+    return out
+
+
+def curves(runs: Sequence[Path], metric: str = "success_rate",
+           budget: int | None = None) -> dict[tuple[str, str], Curve]:
     """(spec, agent) → (env steps, mean, std over seeds of `metric`, number of seeds).
 
     Seeds are interpolated onto the union of their evaluation steps.  A finished run keeps its
@@ -82,9 +99,8 @@ def curves(runs: Sequence[Path], metric: str = "success_rate") -> dict[tuple[str
     budget); a run still going drops out of the mean after its last evaluation.
     """
     grouped = defaultdict(list)
-    records = [rundir.read_spec(run) for run in runs]
-    for run, record, label in zip(runs, records, _labels(records)):
-        rows = rundir.read_metrics(run)
+    read = read_runs(runs, budget)
+    for (record, rows), label in zip(read, _labels([record for record, _ in read])):
         steps = np.array([r["env_steps"] for r in rows])
         finished = steps[-1] >= rundir.budget(record["spec"])
         grouped[label].append((steps, np.array([r[metric] for r in rows]), finished))
@@ -111,7 +127,7 @@ def panels(data: dict[tuple[str, str], Curve], one_panel: bool = False
 
 
 def plot(runs: Sequence[Path], out: Path, title: str | None = None,
-         metric: str = "success_rate", one_panel: bool = False) -> Path:
+         metric: str = "success_rate", one_panel: bool = False, budget: int | None = None) -> Path:
     """The panels of `panels` side by side (mean ± std over seeds), as the paper's Fig. 5;
     `title` goes over the whole figure."""
     if metric not in METRICS:
@@ -119,7 +135,7 @@ def plot(runs: Sequence[Path], out: Path, title: str | None = None,
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    layout = panels(curves(runs, metric), one_panel)
+    layout = panels(curves(runs, metric, budget), one_panel)
     bounded = metric == "success_rate"
     fig, axes = plt.subplots(1, len(layout), figsize=(5 * len(layout) + 2 * one_panel,
                                                     3.6 + 0.4 * bool(title)),
@@ -157,15 +173,15 @@ class _TableEntry(NamedTuple):
     area: float           # success_area
 
 
-def table(runs: Sequence[Path]) -> list[str]:
+def table(runs: Sequence[Path], budget: int | None = None) -> list[str]:
     """The paper's Table II: converged episode length (mean of the last evaluations) vs demos.
 
     The last column is each run's `success_area`, as mean ± std over seeds: agents that all end
     at 100 % differ there.
     """
     grouped = defaultdict(list)
-    for run, label in zip(runs, _labels([rundir.read_spec(run) for run in runs])):
-        rows = rundir.read_metrics(run)
+    read = read_runs(runs, budget)
+    for run, (_, rows), label in zip(runs, read, _labels([record for record, _ in read])):
         last = rows[-CONVERGED_EVALS:]
         demo_file = rundir.run_file(run, rundir.DEMO_STATS_FILE)
         demo = json.loads(demo_file.read_text()) if demo_file.exists() else None
@@ -185,17 +201,15 @@ def table(runs: Sequence[Path]) -> list[str]:
     return lines
 
 
-def variant_table(runs: Sequence[Path], keys: Sequence[str]) -> list[str]:
+def variant_table(runs: Sequence[Path], keys: Sequence[str], budget: int | None = None) -> list[str]:
     """One markdown row per agent, one column per combination of the dotted `keys`' values (a
     task variant, say): what each variant changes, agent by agent.  A cell is the mean success
     over all evaluations ± its std over seeds, the success at the end (mean over seeds) and the
     number of seeds.  A cell pools its runs whatever else differs, so give it the runs of one
     comparison (one part, one budget)."""
     cells: dict[tuple[str, tuple], list[tuple[float, float]]] = defaultdict(list)
-    for run in runs:
-        record = rundir.read_spec(run)
+    for record, rows in read_runs(runs, budget):
         flat = _leaves(record["spec"])
-        rows = rundir.read_metrics(run)
         variant = tuple(str(flat.get(key, ABSENT)) for key in keys)
         cells[record["spec"]["agent"]["name"], variant].append(
             (success_area(rows), rows[-1]["success_rate"]))
@@ -218,7 +232,7 @@ def variant_table(runs: Sequence[Path], keys: Sequence[str]) -> list[str]:
     return lines
 
 
-def seed_table(runs: Sequence[Path], threshold: float = 0.9) -> list[str]:
+def seed_table(runs: Sequence[Path], threshold: float = 0.9, budget: int | None = None) -> list[str]:
     """One markdown row per run: when it first reached `threshold` success (env steps and the
     run's wall time then, phase 1 included), its success and episode length at the last
     evaluation, its mean success over all evaluations (the area under its learning curve: the
@@ -228,9 +242,8 @@ def seed_table(runs: Sequence[Path], threshold: float = 0.9) -> list[str]:
              "success at the end | length at the end | mean success over evaluations | "
              "Q after phase 1 | wall time | env steps |",
              "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
-    records = [rundir.read_spec(run) for run in runs]
-    for run, record, (spec, agent) in zip(runs, records, _labels(records)):
-        rows = rundir.read_metrics(run)
+    read = read_runs(runs, budget)
+    for (record, rows), (spec, agent) in zip(read, _labels([record for record, _ in read])):
         first = next((r for r in rows if r["success_rate"] >= threshold), None)
         reached = ("never", "–") if first is None else (
             f"{first['env_steps']:.0f}", f"{first['wall_time_s'] / 60:.1f} min")

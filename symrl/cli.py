@@ -136,7 +136,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
 def cmd_plot(args: argparse.Namespace) -> int:
     from symrl.analysis import expand_run_dirs, plot
     print(plot(expand_run_dirs(args.runs), Path(args.out), title=args.title, metric=args.metric,
-               one_panel=args.one_panel))
+               one_panel=args.one_panel, budget=args.budget))
     return 0
 
 
@@ -144,9 +144,9 @@ def cmd_table(args: argparse.Namespace) -> int:
     from symrl.analysis import expand_run_dirs, seed_table, table, variant_table
     runs = expand_run_dirs(args.runs)
     if args.by:
-        lines = variant_table(runs, args.by)
+        lines = variant_table(runs, args.by, args.budget)
     else:
-        lines = seed_table(runs) if args.seeds else table(runs)
+        lines = seed_table(runs, budget=args.budget) if args.seeds else table(runs, args.budget)
     print("\n".join(lines))
     return 0
 
@@ -246,6 +246,7 @@ def build_parser() -> argparse.ArgumentParser:
                         description="Plot evaluation success rate against phase-2 environment steps.")
     pl.add_argument("runs", nargs="+", help="run directories, exported runs or folders of either")
     pl.add_argument("-o", "--out", required=True, help="output PNG")
+    pl.add_argument("--budget", type=int, metavar="ENV_STEPS", help=BUDGET_HELP)
     pl.add_argument("--title", help="a title over the whole figure (each panel is named by its spec)")
     pl.add_argument("--one-panel", action="store_true",
                     help="every spec and agent on one plot, for an ablation across specs")
@@ -255,6 +256,7 @@ def build_parser() -> argparse.ArgumentParser:
                         description="Mean episode length over the last evaluations, beside the demos', "
                                     "and the success over all evaluations (mean ± std over seeds).")
     tb.add_argument("runs", nargs="+", help="run directories, exported runs or folders of either")
+    tb.add_argument("--budget", type=int, metavar="ENV_STEPS", help=BUDGET_HELP)
     mode = tb.add_mutually_exclusive_group()
     mode.add_argument("--seeds", action="store_true",
                       help="one markdown row per run instead: first ≥ 90 %% success, the end, wall time")
@@ -291,6 +293,9 @@ def build_parser() -> argparse.ArgumentParser:
         sub.choices[name].set_defaults(func=func)
     return parser
 
+
+BUDGET_HELP = ("read runs extended past this many env steps as they were at it, e.g. 20000 "
+               "for runs extended from 20k to 40k")
 
 # commands whose time is jitted updates: worth restarting once for huge pages
 HEAVY_COMMANDS = frozenset({"run", "sweep"})

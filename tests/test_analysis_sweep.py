@@ -216,3 +216,19 @@ def test_the_variant_table_has_a_row_per_agent_and_a_column_per_variant(tmp_path
         "| sac_obs | – | 0% ± 0% (end 0%, 1 seed) | 50% ± 0% (end 100%, 1 seed) |"]
     with pytest.raises(SystemExit):
         main(["table", str(tmp_path), "--by", "task.params.dynamics", "--seeds"])
+
+
+def test_a_run_extended_past_a_budget_reads_as_it_was_at_it(tmp_path, capsys):
+    """20k → 40k: with --budget 20000 it pools with its 20k peers and shows only what a 20k run
+    would have, the evaluation just past the old budget included."""
+    fake_run(tmp_path / "seed0", "rsac", [0, 100, 210], [0.0, 0.5, 1.0], budget=200)
+    fake_run(tmp_path / "seed1", "rsac", [0, 100, 205, 300, 410], [0.0, 0.0, 0.5, 1.0, 1.0],
+             budget=400)
+    runs = expand_run_dirs([str(tmp_path)])
+    assert set(curves(runs)) == {("point", "rsac [train.env_steps=200]"),
+                                 ("point", "rsac [train.env_steps=400]")}
+    steps, mean, _, n = curves(runs, budget=200)[("point", "rsac")]
+    assert list(steps) == [0, 100, 205, 210] and n == 2 and mean[-1] == 0.75
+    assert main(["table", str(tmp_path), "--budget", "200"]) == 0
+    _, row = capsys.readouterr().out.splitlines()
+    assert row.split()[:4] == ["point", "rsac", "2", f"{(0.5 + 0.5 / 3) / 2:.2f}"]
