@@ -48,7 +48,7 @@ spec:
       actor_aux_weight: 1.0
   train:
     seed: 2
-    env_steps: 20000
+    env_steps: 40000
     demos: 100
     demo_dir: null
     warmup_steps: 0
@@ -75,3 +75,6 @@ versions:
   numpy: 2.4.6
 git_revision: 3bc5ebc82215bfc134a9f314548bb9e046c43894
 git_uncommitted: false
+budget_history:
+- env_steps: 20000
+  extended_by: 9a8c63b234b39e341de757c134047cffdd72f381
