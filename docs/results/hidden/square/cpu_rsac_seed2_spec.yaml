@@ -48,7 +48,7 @@ spec:
       actor_aux_weight: 0.0
   train:
     seed: 2
-    env_steps: 20000
+    env_steps: 40000
     demos: 100
     demo_dir: null
     warmup_steps: 0
@@ -75,3 +75,6 @@ versions:
   numpy: 2.4.6
 git_revision: 2666634b1989a67846b4d11a00f63c8266c42467
 git_uncommitted: false
+budget_history:
+- env_steps: 20000
+  extended_by: 216afb42e6291ef3efebacdc1ee35b8c3d8b535d
