@@ -9,20 +9,36 @@ from pathlib import Path
 VECTOR_EXTENSIONS = (("avx2", "AVX2"), ("avx512f", "AVX-512"), ("amx_tile", "AMX"))
 
 
+def describe_cpu(cpuinfo: str) -> str | None:
+    """`model name (extensions; family F model M)` from /proc/cpuinfo's text, None without a model
+    name. VMs often show a bare "AMD EPYC": the family and model tell a Zen 1 from a Zen 3 (twice
+    as fast per core for symrl's update), which the name and the extensions alone do not."""
+    fields: dict[str, str] = {}
+    for line in cpuinfo.splitlines():
+        key, sep, value = line.partition(":")
+        if not sep:
+            if fields:  # the first processor's block ends at its blank line
+                break
+            continue
+        fields.setdefault(key.strip(), value.strip())
+    if "model name" not in fields:
+        return None
+    flags = set(fields.get("flags", "").split())
+    extensions = ", ".join(label for flag, label in VECTOR_EXTENSIONS if flag in flags) or "no AVX2"
+    generation = (f"; family {fields['cpu family']} model {fields['model']}"
+                  if "cpu family" in fields and "model" in fields else "")
+    return f"{fields['model name']} ({extensions}{generation})"
+
+
 def cpu_model() -> str:
-    """The CPU's model name and its vector extensions (Linux), else what `platform` knows: a
-    speed ratio belongs to one machine, and XLA's kernels differ between AVX2 and AVX-512."""
+    """This machine's CPU as describe_cpu names it (Linux), else what `platform` knows: a speed
+    ratio belongs to one machine, and XLA's kernels differ between AVX2 and AVX-512."""
     try:
         with open("/proc/cpuinfo") as info:
-            lines = info.read().splitlines()
+            described = describe_cpu(info.read())
     except OSError:
-        lines = []
-    names = [line.split(":", 1)[1].strip() for line in lines if line.startswith("model name")]
-    flags = next((set(line.split(":", 1)[1].split()) for line in lines if line.startswith("flags")), set())
-    if not names:
-        return platform.processor() or platform.machine()
-    extensions = [label for flag, label in VECTOR_EXTENSIONS if flag in flags]
-    return f"{names[0]} ({', '.join(extensions) or 'no AVX2'})"
+        described = None
+    return described or platform.processor() or platform.machine()
 
 
 def write(path: str | Path | None, lines: list[str]) -> None:

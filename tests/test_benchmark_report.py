@@ -1,0 +1,32 @@
+"""The CPU name every benchmark table carries tells machines apart (issue 32, point 4)."""
+
+import importlib.util
+from pathlib import Path
+
+_SPEC = importlib.util.spec_from_file_location(
+    "report", Path(__file__).parents[1] / "benchmarks" / "report.py")
+report = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(report)
+
+
+def _processor(number: int, family: int, model: int, flags: str) -> str:
+    return (f"processor\t: {number}\nvendor_id\t: AuthenticAMD\ncpu family\t: {family}\n"
+            f"model\t\t: {model}\nmodel name\t: AMD EPYC\nflags\t\t: fpu sse2 {flags}\n\n")
+
+
+def test_two_vms_with_the_same_name_and_extensions_are_told_apart():
+    zen1 = report.describe_cpu(_processor(0, 23, 1, "avx avx2"))
+    zen2 = report.describe_cpu(_processor(0, 23, 49, "avx avx2"))
+    assert zen1 == "AMD EPYC (AVX2; family 23 model 1)"
+    assert zen2 == "AMD EPYC (AVX2; family 23 model 49)"
+
+
+def test_the_first_processor_names_the_machine_and_every_extension_is_listed():
+    text = _processor(0, 25, 17, "avx2 avx512f amx_tile") + _processor(1, 23, 1, "avx2")
+    assert report.describe_cpu(text) == "AMD EPYC (AVX2, AVX-512, AMX; family 25 model 17)"
+
+
+def test_without_avx2_or_a_model_name():
+    assert report.describe_cpu("processor\t: 0\nmodel name\t: Old CPU\nflags\t: sse2\n") == \
+        "Old CPU (no AVX2)"
+    assert report.describe_cpu("processor\t: 0\nCPU implementer\t: 0x41\n") is None
