@@ -11,8 +11,8 @@ VECTOR_EXTENSIONS = (("avx2", "AVX2"), ("avx512f", "AVX-512"), ("amx_tile", "AMX
 
 def describe_cpu(cpuinfo: str) -> str | None:
     """`model name (extensions; family F model M)` from /proc/cpuinfo's text, None without a model
-    name. VMs often show a bare "AMD EPYC": the family and model tell a Zen 1 from a Zen 3 (twice
-    as fast per core for symrl's update), which the name and the extensions alone do not."""
+    name. VMs often show a bare "AMD EPYC": two that both read "AMD EPYC (AVX2)" ran symrl's update
+    2.3× apart (benchmarks/results/update_vs_reference.md), and the family and model tell them apart."""
     fields: dict[str, str] = {}
     for line in cpuinfo.splitlines():
         key, sep, value = line.partition(":")
