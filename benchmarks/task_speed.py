@@ -20,6 +20,7 @@ import report
 
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import task as tsk
+from symrl.tasks.peg_in_hole.model import TIMESTEP_S
 
 PARTS = ("triangle", "square", "pentagon", "hexagon", "round")
 
@@ -73,13 +74,15 @@ def main() -> None:
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})   # one core
+    defaults = PegInHoleConfig()
     rows = ["# Peg-in-hole env speed (control steps/s, one core)", "",
             f"Command: `python benchmarks/task_speed.py --episodes {args.episodes} --repeats "
             f"{args.repeats}` (best of the repeats)  ",
             f"Machine: {report.cpu_model()}, {os.cpu_count()} cores shared with other jobs, {platform.system()}, "
             f"Python {platform.python_version()}, MuJoCo {mujoco.__version__}  ",
             "Workload: replayed human-style expert episodes (free motion, contact, sliding, "
-            "insertion); 50 substeps of 2 ms per control step.", "",
+            f"insertion) on the `{defaults.dynamics}` dynamics; {defaults.n_substeps} substeps of "
+            f"{TIMESTEP_S * 1e3:g} ms per control step.", "",
             "| part | env control steps/s | raw mj_step control steps/s | env / raw | physics steps/s (raw) |",
             "|---|---|---|---|---|"]
     for part in PARTS:
