@@ -161,29 +161,42 @@ class MLP(hk.Module):
 
 # ------------------------------------------------------------------ recurrent core
 
-def _lstm_gates(carry, xw_t, w_h):
+def _gate_affine(hidden: int) -> tuple[np.ndarray, np.ndarray]:
+    """(s, t) with [σ(i) σ(f) tanh(g) σ(o)] = tanh(z·s)·s + t over the whole 4H row, since
+    σ(x) = ½·tanh(x/2) + ½: one tanh instead of three sigmoids, four slices and a tanh (a
+    forward-only scan takes 2.5 instead of 4.5 ms at 16 × 65 steps on the AVX2 Zen 3)."""
+    half, one, zero = np.full(hidden, 0.5, np.float32), np.ones(hidden, np.float32), \
+        np.zeros(hidden, np.float32)
+    return np.concatenate([half, half, one, half]), np.concatenate([half, half, zero, half])
+
+
+def _lstm_gates(carry, xw_t, w_h, b):
+    """One LSTM step on the input projection xw_t (bias b added here, where the step adds
+    anyway, not over the whole (T, B, 4H) projection)."""
     h, c = carry
-    i, f, g, o = jnp.split(xw_t + h @ w_h, 4, axis=-1)
-    i, f, g, o = jax.nn.sigmoid(i), jax.nn.sigmoid(f), jnp.tanh(g), jax.nn.sigmoid(o)
+    s, t = _gate_affine(h.shape[-1])
+    gates = jnp.tanh((xw_t + h @ w_h + b) * s) * s + t
+    i, f, g, o = jnp.split(gates, 4, axis=-1)
     c = f * c + i * g
     h = o * jnp.tanh(c)
     return (h, c), (h, c, i, f, g, o)
 
 
 @jax.custom_vjp
-def lstm_scan(xw: jax.Array, w_h: jax.Array, h0: jax.Array, c0: jax.Array):
-    """LSTM over precomputed input projections xw (T, B, 4H): returns (hs (T, B, H), (h_T, c_T)).
+def lstm_scan(xw: jax.Array, w_h: jax.Array, b: jax.Array, h0: jax.Array, c0: jax.Array):
+    """LSTM over input projections xw (T, B, 4H) without their bias b (4H,): returns
+    (hs (T, B, H), (h_T, c_T)).
 
     Hand-written backward: the reverse scan only propagates dz_t and dh_{t−1} = dz_t·W_hᵀ; the
     weight gradient is one matmul over all steps afterwards (autodiff would accumulate a
     rank-B update of W_h inside every step, which dominated the update time).
     """
-    (h, c), (hs, *_) = jax.lax.scan(lambda cr, x: _lstm_gates(cr, x, w_h), (h0, c0), xw)
+    (h, c), (hs, *_) = jax.lax.scan(lambda cr, x: _lstm_gates(cr, x, w_h, b), (h0, c0), xw)
     return hs, (h, c)
 
 
-def _lstm_scan_fwd(xw, w_h, h0, c0):
-    (h, c), saved = jax.lax.scan(lambda cr, x: _lstm_gates(cr, x, w_h), (h0, c0), xw)
+def _lstm_scan_fwd(xw, w_h, b, h0, c0):
+    (h, c), saved = jax.lax.scan(lambda cr, x: _lstm_gates(cr, x, w_h, b), (h0, c0), xw)
     return (saved[0], (h, c)), (w_h, h0, c0, saved)
 
 
@@ -192,6 +205,10 @@ def _lstm_scan_bwd(res, cotangents):
     d_hs, (d_h_last, d_c_last) = cotangents
     c_prev = jnp.concatenate([c0[None], cs[:-1]])
     h_prev = jnp.concatenate([h0[None], hs[:-1]])
+    # The barriers keep XLA from folding these transposes into the dots: folded, the step's
+    # dz·W_hᵀ repacks W_h every step and the weight gradient runs as a transposed-operand dot
+    # off the fast kernels (together 1.5× the backward's time on the AVX2 Zen 3).
+    w_h_t = jax.lax.optimization_barrier(w_h.T)
 
     def back(carry, t_slice):
         dh_next, dc_next = carry
@@ -201,20 +218,22 @@ def _lstm_scan_bwd(res, cotangents):
         dc = dc_next + dh * o_t * (1.0 - tc ** 2)
         dz = jnp.concatenate([dc * g_t * i_t * (1.0 - i_t), dc * c_p * f_t * (1.0 - f_t),
                               dc * i_t * (1.0 - g_t ** 2), dh * tc * o_t * (1.0 - o_t)], -1)
-        return (dz @ w_h.T, dc * f_t), dz
+        return (dz @ w_h_t, dc * f_t), dz
 
-    (dh0, dc0), dz = jax.lax.scan(back, (d_h_last, d_c_last),
-                                  (d_hs, cs, c_prev, i, f, g, o), reverse=True)
-    d_w_h = jnp.einsum("tbh,tbk->hk", h_prev, dz)
-    return dz, d_w_h, dh0, dc0
+    (dh0, dc0), dz = jax.lax.scan(back, (d_h_last, d_c_last), (d_hs, cs, c_prev, i, f, g, o),
+                                  reverse=True)
+    steps = dz.shape[0] * dz.shape[1]
+    h_prev_t = jax.lax.optimization_barrier(h_prev.reshape(steps, -1).T)
+    d_w_h = jax.lax.optimization_barrier(h_prev_t @ dz.reshape(steps, -1))
+    return dz, d_w_h, dz.sum((0, 1)), dh0, dc0
 
 
 lstm_scan.defvjp(_lstm_scan_fwd, _lstm_scan_bwd)
 
 
-def _gru_step(carry, xw_t, w_h, b_h):
+def _gru_step(carry, xw_t, w_h, b_x, b_h):
     (h,) = carry
-    xz, xr, xn = jnp.split(xw_t, 3, axis=-1)
+    xz, xr, xn = jnp.split(xw_t + b_x, 3, axis=-1)
     hz, hr, hn = jnp.split(h @ w_h + b_h, 3, axis=-1)
     z, r = jax.nn.sigmoid(xz + hz), jax.nn.sigmoid(xr + hr)
     h = (1.0 - z) * jnp.tanh(xn + r * hn) + z * h
@@ -241,14 +260,15 @@ class RecurrentCore(hk.Module):
         if carry is None:
             carry = self.initial_state(x.shape[0])
         # time-major before the projection: the transpose then moves d_in-wide rows, not the
-        # 4H-wide projections (that transpose and its copy cost as much as a whole scan)
-        xw = self.input(jnp.swapaxes(x, 0, 1))
-        w_h = self.recurrent.weight()
+        # 4H-wide projections (that transpose and its copy cost as much as a whole scan); the
+        # projection's bias is added inside the step
+        xw = jnp.swapaxes(x, 0, 1) @ self.input.weight()
+        b_x, w_h = self.input.bias(), self.recurrent.weight()
         if self.kind == "lstm":
-            hs, carry = lstm_scan(xw, w_h, *carry)
+            hs, carry = lstm_scan(xw, w_h, b_x, *carry)
         else:
             b_h = self.recurrent.bias()
-            carry, hs = jax.lax.scan(lambda c, x_t: _gru_step(c, x_t, w_h, b_h), carry, xw)
+            carry, hs = jax.lax.scan(lambda c, x_t: _gru_step(c, x_t, w_h, b_x, b_h), carry, xw)
         return jnp.swapaxes(hs, 0, 1), carry
 
 

@@ -102,19 +102,34 @@ def test_lstm_custom_gradient_matches_autodiff():
     r = np.random.default_rng(0)
     xw, w = jnp.asarray(r.normal(size=(6, 3, 16))), jnp.asarray(r.normal(size=(4, 16)) * 0.5)
     h0, c0 = jnp.asarray(r.normal(size=(3, 4))), jnp.asarray(r.normal(size=(3, 4)))
+    b = jnp.asarray(r.normal(size=(16,)))
     wt = jnp.asarray(r.normal(size=(6, 3, 4)))
 
-    def autodiff(xw, w, h0, c0):
-        (h, c), (hs, *_) = jax.lax.scan(lambda cr, x: _lstm_gates(cr, x, w), (h0, c0), xw)
+    def autodiff(xw, w, b, h0, c0):
+        (h, c), (hs, *_) = jax.lax.scan(lambda cr, x: _lstm_gates(cr, x, w, b), (h0, c0), xw)
         return (hs * wt).sum() + (h ** 2).sum() + (c ** 3).sum()
 
-    def custom(xw, w, h0, c0):
-        hs, (h, c) = lstm_scan(xw, w, h0, c0)
+    def custom(xw, w, b, h0, c0):
+        hs, (h, c) = lstm_scan(xw, w, b, h0, c0)
         return (hs * wt).sum() + (h ** 2).sum() + (c ** 3).sum()
 
-    for a, b in zip(jax.grad(autodiff, (0, 1, 2, 3))(xw, w, h0, c0),
-                    jax.grad(custom, (0, 1, 2, 3))(xw, w, h0, c0)):
-        np.testing.assert_allclose(a, b, rtol=1e-4, atol=1e-5)
+    args = (xw, w, b, h0, c0)
+    for auto, mine in zip(jax.grad(autodiff, range(5))(*args), jax.grad(custom, range(5))(*args)):
+        np.testing.assert_allclose(auto, mine, rtol=1e-4, atol=1e-5)
+
+
+def test_lstm_gates_are_the_textbook_cell():
+    """The one-tanh gates equal σ, σ, tanh, σ of the four slices (the cell of Hochreiter and
+    Schmidhuber with a forget gate)."""
+    r = np.random.default_rng(1)
+    xw, w = jnp.asarray(r.normal(size=(3, 16)) * 3), jnp.asarray(r.normal(size=(4, 16)))
+    b, h, c = (jnp.asarray(r.normal(size=s)) for s in ((16,), (3, 4), (3, 4)))
+    (h1, c1), _ = _lstm_gates((h, c), xw, w, b)
+    i, f, g, o = jnp.split(xw + h @ w + b, 4, axis=-1)
+    sig = jax.nn.sigmoid
+    c_ref = sig(f) * c + sig(i) * jnp.tanh(g)
+    np.testing.assert_allclose(c1, c_ref, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(h1, sig(o) * jnp.tanh(c_ref), rtol=1e-5, atol=1e-6)
 
 
 def test_radial_log_det_matches_jacobian():
