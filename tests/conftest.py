@@ -1,0 +1,12 @@
+"""The test session compiles through jax's persistent cache, as `symrl run` does (the command
+line sets it through the environment, which in-process tests import too late to read): the many
+tests that train the same tiny agent on the same task compile its programs once per session,
+and both xdist workers share them."""
+
+import jax
+
+
+def pytest_configure(config) -> None:
+    folder = config.cache.mkdir("jax-compile")   # .pytest_cache/d/jax-compile, git-ignored
+    jax.config.update("jax_compilation_cache_dir", str(folder))
+    jax.config.update("jax_persistent_cache_min_compile_time_secs", 1.0)
