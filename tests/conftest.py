@@ -7,6 +7,8 @@ import jax
 
 
 def pytest_configure(config) -> None:
+    if getattr(config, "cache", None) is None:   # -p no:cacheprovider: compile as before
+        return
     folder = config.cache.mkdir("jax-compile")   # .pytest_cache/d/jax-compile, git-ignored
     jax.config.update("jax_compilation_cache_dir", str(folder))
     jax.config.update("jax_persistent_cache_min_compile_time_secs", 1.0)
