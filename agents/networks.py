@@ -162,12 +162,13 @@ class MLP(hk.Module):
 # ------------------------------------------------------------------ recurrent core
 
 def _gate_affine(hidden: int) -> tuple[np.ndarray, np.ndarray]:
-    """(s, t) with [σ(i) σ(f) tanh(g) σ(o)] = tanh(z·s)·s + t over the whole 4H row, since
-    σ(x) = ½·tanh(x/2) + ½: one tanh instead of three sigmoids, four slices and a tanh (a
-    forward-only scan takes 2.5 instead of 4.5 ms at 16 × 65 steps on the AVX2 Zen 3)."""
-    half, one, zero = np.full(hidden, 0.5, np.float32), np.ones(hidden, np.float32), \
-        np.zeros(hidden, np.float32)
-    return np.concatenate([half, half, one, half]), np.concatenate([half, half, zero, half])
+    """(s, 1 − s) with [σ(i) σ(f) tanh(g) σ(o)] = tanh(z·s)·s + (1 − s) over the whole 4H row,
+    s = ½ on the sigmoid gates and 1 on g, since σ(x) = ½·tanh(x/2) + ½: one tanh instead of
+    three sigmoids, four slices and a tanh (a forward-only scan takes 2.5 instead of 4.5 ms at
+    16 × 65 steps on the AVX2 Zen 3)."""
+    s = np.full(4 * hidden, 0.5, np.float32)
+    s[2 * hidden:3 * hidden] = 1.0
+    return s, 1.0 - s
 
 
 def _lstm_gates(carry, xw_t, w_h, b):
