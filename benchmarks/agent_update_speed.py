@@ -1,12 +1,13 @@
 """Milliseconds per jitted update for every agent, at the paper and the cpu configuration.
 
-    XLA_FLAGS=--xla_cpu_multi_thread_eigen=true python benchmarks/agent_update_speed.py
+    python benchmarks/agent_update_speed.py [--all-cores]
     … [--profile paper|cpu] [--agents rsac,rsac_aug_aux] [--repeats 5] [--interleave ROUNDS]
     … [--seeds 1,2,4]   (with --interleave: the update vmapped over that many seeds)
 
 Paper: 32 episodes × 200 steps, FxyR4 (|G| = 8), LSTM 128, all copies.  cpu: the shipped `cpu`
 profile's agent parameters (symrl/profiles.py).  Compile time is reported
-separately from the steady-state time (median of `repeats` calls after one warm-up).
+separately from the steady-state time (median of `repeats` calls after one warm-up).  The
+process stays on one CPU unless --all-cores: XLA's flags alone do not keep it there.
 --interleave compiles every agent first and then alternates them, `repeats` updates each per
 round: a change in the machine's load then hits every agent alike, so their ratio is reliable.
 """
@@ -21,6 +22,7 @@ from typing import Callable
 import jax
 import numpy as np
 import report
+from symrl.cores import pin_to_one_core
 from symrl.hugepages import reexec_with_huge_pages
 
 from symrl import profiles as symrl_profiles
@@ -135,12 +137,15 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--interleave", type=int, metavar="ROUNDS",
                         help="alternate the agents for ROUNDS rounds (one profile)")
+    parser.add_argument("--all-cores", action="store_true", help="let XLA run ops on every CPU "
+                        "(by default the process stays on one: symrl/cores.py)")
     parser.add_argument("--seeds", default="1", help="with --interleave: numbers of seeds to vmap "
                         "one update over, e.g. 1,2,4 (does one process for several seeds pay?)")
     args = parser.parse_args()
     reexec_with_huge_pages()   # as `symrl run` does; SYMRL_HUGE_PAGES=0 measures without
+    cores = "every CPU" if args.all_cores else f"CPU {pin_to_one_core()} alone"
     profiles = list(PROFILES) if args.profile == "all" else [args.profile]
-    print(f"{report.cpu_model()}; jax {jax.__version__}, devices {jax.devices()}")
+    print(f"{report.cpu_model()}; jax {jax.__version__}, devices {jax.devices()}, {cores}")
     if args.interleave:
         names = args.agents.split(",")
         seeds = tuple(int(k) for k in args.seeds.split(","))

@@ -41,6 +41,20 @@ def cpu_model() -> str:
     return described or platform.processor() or platform.machine()
 
 
+def add_section(path: str | Path, title: str, heading: str, lines: list[str]) -> None:
+    """Put a new `## heading` section above the file's older ones (below its title and
+    preamble) and say where: a results file that keeps every sitting loses none of them when
+    the benchmark runs again.  A missing file starts with `# title`."""
+    path = Path(path)
+    old = path.read_text().splitlines() if path.exists() else [f"# {title}", ""]
+    first = next((i for i, line in enumerate(old) if line.startswith("## ")), len(old))
+    preamble = old[:first]
+    while preamble and not preamble[-1].strip():
+        preamble.pop()
+    rest = old[first:]
+    write(path, [*preamble, "", f"## {heading}", "", *lines, *([""] if rest else []), *rest])
+
+
 def write(path: str | Path | None, lines: list[str]) -> None:
     """Write the report's lines to `path` (nothing when None) and say where."""
     if path:

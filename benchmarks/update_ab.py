@@ -27,6 +27,7 @@ import numpy as np
 import agent_update_speed as aus
 import report
 from symrl.agents import learner, networks, rsac, rsac_equi, sac
+from symrl.cores import pin_to_one_core
 from symrl.hugepages import reexec_with_huge_pages
 
 REPO = Path(__file__).resolve().parents[1]
@@ -85,10 +86,11 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=10)
     args = parser.parse_args()
     reexec_with_huge_pages()   # as `symrl run` does
+    core = pin_to_one_core()
     head = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"],
                           capture_output=True, text=True, check=True).stdout.strip()
     print(f"{report.cpu_model()}; jax {jax.__version__}; work tree on {head} against "
-          f"{args.against}; {args.rounds} rounds of {args.repeats} updates each\n")
+          f"{args.against}; CPU {core} alone; {args.rounds} rounds of {args.repeats} updates each\n")
     print(f"| profile | agent | {args.against} ms | work tree ms | work tree / {args.against} |")
     print("|---|---|---:|---:|---:|")
     for agent in args.agents.split(","):

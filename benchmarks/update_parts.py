@@ -25,6 +25,7 @@ import optax
 
 import agent_update_speed as aus
 import report
+from symrl.cores import pin_to_one_core
 from symrl.hugepages import reexec_with_huge_pages
 from symrl.agents import sac_losses as L
 
@@ -83,7 +84,8 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=10)
     args = parser.parse_args()
     reexec_with_huge_pages()   # as `symrl run` does; SYMRL_HUGE_PAGES=0 measures without
-    print(f"{report.cpu_model()}; jax {jax.__version__}; profile {args.profile}")
+    core = pin_to_one_core()
+    print(f"{report.cpu_model()}; jax {jax.__version__}; profile {args.profile}; CPU {core} alone")
     print("| agent | part | ms | share of the whole update |\n|---|---|---:|---:|")
     for name in args.agents.split(","):
         timed = parts(name, args.profile, args.repeats)

@@ -81,8 +81,10 @@ def main() -> None:
     parser.add_argument("--updates", type=int, default=3)
     parser.add_argument("--top", type=int, default=25)
     args = parser.parse_args()
+    from symrl.cores import pin_to_one_core
     from symrl.hugepages import reexec_with_huge_pages
     reexec_with_huge_pages()
+    pin_to_one_core()
     dump = Path(tempfile.mkdtemp())
     os.environ["XLA_FLAGS"] += f" --xla_dump_to={dump} --xla_dump_hlo_as_text"
     import jax

@@ -4,11 +4,14 @@
         [--reference ../shared/reference-bench] [--out benchmarks/results/update_vs_reference.md]
 
 Each round times the reference (`run.sh --threads 1`: RSAC and RSAC-Aug-Aux, 32 × 200-step
-episodes, FxyR4) and then symrl's paper-profile RSAC, RSAC-Aug-Aux and RSAC-Equi with one XLA
-thread (benchmarks/agent_update_speed.py).  Rounds alternate the two, so a change in the
-machine's load shows up as a difference between rounds, not as a difference between the tools.
+episodes, FxyR4) and then symrl's paper-profile RSAC, RSAC-Aug-Aux and RSAC-Equi
+(benchmarks/agent_update_speed.py), both on the same one CPU: XLA's one-thread flags alone
+left symrl's update on two cores of a 2-core VM (symrl/cores.py).  Rounds alternate the two,
+so a change in the machine's load shows up as a difference between rounds, not as a difference
+between the tools.
 symrl runs as `symrl run` does, with malloc asking for huge pages (symrl/hugepages.py); the
 reference is timed both as it ships and with the same setting, so the ratio to either is shown.
+The sitting goes in as a new section above the older ones of `--out`, which it keeps.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from pathlib import Path  # noqa: E402
 
 import agent_update_speed  # noqa: E402
 import report  # noqa: E402
+from symrl.cores import pin_to_one_core  # noqa: E402
 from symrl.hugepages import TUNABLE, reexec_with_huge_pages  # noqa: E402
 
 # symrl agent -> the reference harness's name for the same algorithm
@@ -64,6 +68,7 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results/update_vs_reference.md"))
     args = parser.parse_args()
     reexec_with_huge_pages()
+    core = pin_to_one_core()   # the reference's process inherits it: one core each, the same one
     lines = ["| round | started (UTC) | load 1/5/15 min | agent | reference ms (as shipped; "
              "huge pages) | symrl ms | symrl / reference (as shipped; huge pages) |",
              "|---|---|---|---|---:|---:|---:|"]
@@ -81,12 +86,13 @@ def main() -> None:
                      f"{ours[EQUI] / huge[PAIRS['rsac']]:.2f} of reference RSAC |")
         print("\n".join(lines[-3:]), flush=True)
     header = [f"Measured {datetime.date.today()} on {platform.machine()} ({report.cpu_model()}), "
-              f"{os.cpu_count()} cores, "
-              "one thread each (torch.set_num_threads(1); XLA single-threaded Eigen). Median of "
+              f"{os.cpu_count()} cores, both on CPU {core} alone (symrl/cores.py; the reference with "
+              "torch.set_num_threads(1)). Median of "
               f"{args.iters} updates after warm-up; paper batch: 32 × 200-step episodes, FxyR4.",
               "", "    python benchmarks/update_speed_vs_reference.py "
               f"--rounds {args.rounds} --iters {args.iters}", ""]
-    report.write(args.out, ["# Update time against the reference, side by side", "", *header, *lines])
+    report.add_section(args.out, "Update time against the reference, side by side",
+                       f"{report.cpu_model()}, {datetime.date.today()}", [*header, *lines])
 
 
 if __name__ == "__main__":

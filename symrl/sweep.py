@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import Any, Sequence
 
 from symrl.compile_cache import CACHE_ENV
+from symrl.cores import share_queue, pin_worker
 from symrl.errors import SpecError
 
 
@@ -65,8 +66,12 @@ def run_job(job: Job) -> dict[str, Any]:
 
 
 def run_local(grid: Sequence[Job], workers: int) -> list[dict[str, Any]]:
+    """Each worker process on a share of the CPUs of its own (symrl/cores.py): XLA would spread
+    every run over all of them, and the runs would contend for each core."""
     context = multiprocessing.get_context("spawn")  # JAX and MuJoCo do not survive fork
-    with futures.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+    with futures.ProcessPoolExecutor(max_workers=workers, mp_context=context,
+                                     initializer=pin_worker,
+                                     initargs=(share_queue(context, workers),)) as pool:
         return list(pool.map(run_job, grid))
 
 

@@ -30,3 +30,14 @@ def test_without_avx2_or_a_model_name():
     assert report.describe_cpu("processor\t: 0\nmodel name\t: Old CPU\nflags\t: sse2\n") == \
         "Old CPU (no AVX2)"
     assert report.describe_cpu("processor\t: 0\nCPU implementer\t: 0x41\n") is None
+
+
+def test_a_new_sitting_goes_above_the_older_ones_and_keeps_them(tmp_path, capsys):
+    path = tmp_path / "speed.md"
+    report.add_section(path, "Speed", "first sitting", ["| 1 |"])
+    assert path.read_text() == "# Speed\n\n## first sitting\n\n| 1 |\n"
+    path.write_text("# Speed\n\nEvery sitting names its CPU.\n\n## first sitting\n\n| 1 |\n")
+    report.add_section(path, "Speed", "second sitting", ["| 2 |"])
+    assert path.read_text() == ("# Speed\n\nEvery sitting names its CPU.\n\n## second sitting\n\n"
+                                "| 2 |\n\n## first sitting\n\n| 1 |\n")
+    assert capsys.readouterr().out.split() == [str(path), str(path)]

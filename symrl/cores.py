@@ -1,0 +1,57 @@
+"""One process per core: the only setting that keeps XLA's CPU runtime on one core.
+
+The one-thread XLA_FLAGS of the brief (`--xla_cpu_multi_thread_eigen=false
+intra_op_parallelism_threads=1`) do not: XLA's thunk runtime runs independent ops (the actor's
+and the critic's LSTM scans, say) at once on a thread pool as large as the set of CPUs the
+process may run on.  Unpinned on a 2-core Intel Xeon, a paper-profile RSAC update took 175 ms of
+wall time and 288 ms of CPU time; confined to one CPU, 267 and 267
+(benchmarks/results/update_vs_reference.md).  The CPU affinity is what the pool's size is read
+from, so it is set here before jax starts its backend.
+"""
+
+from __future__ import annotations
+
+import multiprocessing.queues
+import os
+from itertools import cycle, islice
+
+
+def pin_to_one_core(core: int | None = None) -> int | None:
+    """Confine this process, and every thread it starts from now on, to one CPU: `core`, else the
+    first one it may run on.  Returns that CPU; None where the OS has no CPU affinity (macOS).
+    Call it before the first jax computation, which sizes XLA's thread pool."""
+    if not hasattr(os, "sched_setaffinity"):
+        return None
+    chosen = min(os.sched_getaffinity(0)) if core is None else core
+    os.sched_setaffinity(0, {chosen})
+    return chosen
+
+
+def core_shares(workers: int) -> list[frozenset[int]] | None:
+    """The CPUs this process may run on, dealt out to `workers` processes as disjoint shares of
+    (nearly) equal size: one worker keeps them all, two on two CPUs get one each; with more
+    workers than CPUs each gets one, in turn.  None where the OS has no CPU affinity."""
+    if not hasattr(os, "sched_getaffinity"):
+        return None
+    cores = sorted(os.sched_getaffinity(0))
+    if workers >= len(cores):
+        return [frozenset({core}) for core in islice(cycle(cores), workers)]
+    return [frozenset(cores[k * len(cores) // workers:(k + 1) * len(cores) // workers])
+            for k in range(workers)]
+
+
+def share_queue(context, workers: int) -> multiprocessing.queues.Queue | None:
+    """A queue of core_shares(workers), one for each pool worker to take as it starts."""
+    shares = core_shares(workers)
+    if shares is None:
+        return None
+    queue = context.Queue()
+    for share in shares:
+        queue.put(share)
+    return queue
+
+
+def pin_worker(queue: multiprocessing.queues.Queue | None) -> None:
+    """A pool worker's initializer: take a share of the CPUs from `queue` and stay on it."""
+    if queue is not None:
+        os.sched_setaffinity(0, queue.get())
