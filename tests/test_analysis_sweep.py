@@ -4,6 +4,7 @@ import os
 import textwrap
 from pathlib import Path
 
+import jax
 import pytest
 
 import fake_plugins  # noqa: F401  (registers the test-only plugins)
@@ -25,9 +26,13 @@ eval: {episodes: 2}
 
 @pytest.fixture
 def plugin_env(monkeypatch):
-    """Workers (processes, Ray) find the test plugins through SYMRL_PLUGINS and PYTHONPATH."""
+    """Workers (processes, Ray) find the test plugins through SYMRL_PLUGINS and PYTHONPATH, and
+    compile through the test session's cache (tests/conftest.py), as `symrl sweep`'s do."""
     monkeypatch.setenv("SYMRL_PLUGINS", "fake_plugins")
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(TESTS), os.environ.get("PYTHONPATH", "")]))
+    if folder := jax.config.jax_compilation_cache_dir:
+        monkeypatch.setenv("JAX_COMPILATION_CACHE_DIR", folder)
+        monkeypatch.setenv("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "1")
 
 
 def spec_file(tmp_path):
@@ -84,9 +89,10 @@ def test_an_ablation_across_specs_can_share_one_panel(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_local_sweep_then_plot_table_and_eval(tmp_path, plugin_env, capsys):
-    grid = jobs([spec_file(tmp_path)], ["sac_obs", "rsac"], [0, 1], None,
-                ["agent.params.batch_size=4", "agent.params.seq_len=16",
-                 "train.updates_per_step=0.25"], str(tmp_path / "runs"))
+    settings = ["agent.params.batch_size=4", "agent.params.seq_len=16", "train.updates_per_step=0.25"]
+    # seed 0 of both agents first, so that seed 1 finds their programs compiled
+    grid = [job for seed in (0, 1) for job in jobs([spec_file(tmp_path)], ["sac_obs", "rsac"],
+                                                    [seed], None, settings, str(tmp_path / "runs"))]
     results = run_local(grid, workers=2)
     assert len(results) == 4 and all(r["env_steps"] >= 120 for r in results)
     runs = expand_run_dirs([str(tmp_path / "runs")])
