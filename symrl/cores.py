@@ -1,16 +1,17 @@
 """One process per core: the only setting that keeps XLA's CPU runtime on one core.
 
 The one-thread XLA_FLAGS of the brief (`--xla_cpu_multi_thread_eigen=false
-intra_op_parallelism_threads=1`) do not: XLA's thunk runtime runs independent ops (the actor's
+intra_op_parallelism_threads=1`) do not: XLA's CPU runtime runs independent ops (the actor's
 and the critic's LSTM scans, say) at once on a thread pool as large as the set of CPUs the
 process may run on.  Unpinned on a 2-core Intel Xeon, a paper-profile RSAC update took 175 ms of
 wall time and 288 ms of CPU time; confined to one CPU, 267 and 267
-(benchmarks/results/update_vs_reference.md).  The CPU affinity is what the pool's size is read
-from, so it is set here before jax starts its backend.
+(benchmarks/results/update_vs_reference.md).  Pinned before jax starts its backend, the process
+started fewer threads (17 against 22) and its CPU time equalled its wall time.
 """
 
 from __future__ import annotations
 
+import multiprocessing.context
 import multiprocessing.queues
 import os
 from itertools import cycle, islice
@@ -40,7 +41,8 @@ def core_shares(workers: int) -> list[frozenset[int]] | None:
             for k in range(workers)]
 
 
-def share_queue(context, workers: int) -> multiprocessing.queues.Queue | None:
+def share_queue(context: multiprocessing.context.BaseContext,
+                workers: int) -> multiprocessing.queues.Queue | None:
     """A queue of core_shares(workers), one for each pool worker to take as it starts."""
     shares = core_shares(workers)
     if shares is None:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import Any, Sequence
 
 from symrl.compile_cache import CACHE_ENV
-from symrl.cores import share_queue, pin_worker
+from symrl.cores import pin_worker, share_queue
 from symrl.errors import SpecError
 
 
