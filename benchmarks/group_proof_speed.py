@@ -22,6 +22,7 @@ from pathlib import Path
 import report
 import sympy as sp
 
+from symrl.cores import pin_to_one_core
 from symrl.groups import FiniteGroup, load_group
 
 NAMES = ("C8", "C24", "C32", "C64", "C97", "C128", "C256", "C512", "C1024",
@@ -65,8 +66,7 @@ def main() -> None:
     parser.add_argument("--out", default="benchmarks/results/group_proof_speed.md")
     parser.add_argument("--note", default="", help="what else the machine runs, for the header")
     args = parser.parse_args()
-    if hasattr(os, "sched_setaffinity"):
-        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})   # one core
+    pin_to_one_core()
     rows = header(args.note)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "pi7_pi11.yaml"

@@ -18,6 +18,7 @@ import mujoco
 import numpy as np
 import report
 
+from symrl.cores import pin_to_one_core
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import task as tsk
 from symrl.tasks.peg_in_hole.model import TIMESTEP_S
@@ -72,8 +73,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
-    if hasattr(os, "sched_setaffinity"):
-        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})   # one core
+    pin_to_one_core()
     defaults = PegInHoleConfig()
     rows = ["# Peg-in-hole env speed (control steps/s, one core)", "",
             f"Command: `python benchmarks/task_speed.py --episodes {args.episodes} --repeats "

@@ -15,17 +15,27 @@ import multiprocessing.context
 import multiprocessing.queues
 import os
 from itertools import cycle, islice
+from typing import Iterable
+
+
+def confine(cpus: Iterable[int]) -> bool:
+    """Keep this process, and every thread it starts from now on, on `cpus`; False where the OS
+    has no CPU affinity (macOS) or refuses it (some sandboxes), and the process runs on as it was."""
+    try:
+        os.sched_setaffinity(0, set(cpus))
+    except (AttributeError, OSError):
+        return False
+    return True
 
 
 def pin_to_one_core(core: int | None = None) -> int | None:
-    """Confine this process, and every thread it starts from now on, to one CPU: `core`, else the
-    first one it may run on.  Returns that CPU; None where the OS has no CPU affinity (macOS).
-    Call it before the first jax computation, which sizes XLA's thread pool."""
-    if not hasattr(os, "sched_setaffinity"):
+    """Confine this process to one CPU: `core`, else the first one it may run on.  Returns that
+    CPU, None where it could not be confined.  Call it before the first jax computation, which
+    sizes XLA's thread pool."""
+    if not hasattr(os, "sched_getaffinity"):
         return None
     chosen = min(os.sched_getaffinity(0)) if core is None else core
-    os.sched_setaffinity(0, {chosen})
-    return chosen
+    return chosen if confine({chosen}) else None
 
 
 def core_shares(workers: int) -> list[frozenset[int]] | None:
@@ -56,4 +66,4 @@ def share_queue(context: multiprocessing.context.BaseContext,
 def pin_worker(queue: multiprocessing.queues.Queue | None) -> None:
     """A pool worker's initializer: take a share of the CPUs from `queue` and stay on it."""
     if queue is not None:
-        os.sched_setaffinity(0, queue.get())
+        confine(queue.get())

@@ -9,7 +9,7 @@ import os
 
 import jax
 
-from symrl.cores import core_shares
+from symrl.cores import confine, core_shares
 
 MAX_BYTES = 512 * 2 ** 20   # about 14 MB a session: the oldest entries go as code changes pile up
 
@@ -17,7 +17,7 @@ MAX_BYTES = 512 * 2 ** 20   # about 14 MB a session: the oldest entries go as co
 def pytest_configure(config) -> None:
     worker, workers = os.environ.get("PYTEST_XDIST_WORKER"), os.environ.get("PYTEST_XDIST_WORKER_COUNT")
     if worker and workers and (shares := core_shares(int(workers))):
-        os.sched_setaffinity(0, shares[int(worker.removeprefix("gw"))])
+        confine(shares[int(worker.removeprefix("gw"))])
     if getattr(config, "cache", None) is None:   # -p no:cacheprovider: compile as before
         return
     folder = config.cache.mkdir("jax-compile")   # .pytest_cache/d/jax-compile, git-ignored

@@ -42,3 +42,13 @@ def test_each_pool_worker_takes_a_share_of_its_own():
                                      initargs=(queue,)) as pool:
         seen = {frozenset(s) for s in pool.map(os.sched_getaffinity, [0] * 8)}
     assert seen <= set(shares) and seen
+
+
+def test_where_the_os_refuses_an_affinity_the_process_runs_on_as_it_was(monkeypatch):
+    def refuse(pid, cpus):
+        raise PermissionError("not allowed here")
+    before = os.sched_getaffinity(0)
+    monkeypatch.setattr(os, "sched_setaffinity", refuse)
+    assert cores.confine({0}) is False and cores.pin_to_one_core() is None
+    cores.pin_worker(None)
+    assert os.sched_getaffinity(0) == before
