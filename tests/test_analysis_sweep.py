@@ -11,6 +11,7 @@ import fake_plugins  # noqa: F401  (registers the test-only plugins)
 from symrl import rundir
 from symrl.analysis import curves, expand_run_dirs, panels, plot, seed_table, table
 from symrl.cli import main
+from symrl.compile_cache import enable_compile_cache
 from symrl.errors import SpecError
 from symrl.sweep import jobs, parse_seeds, run_local, run_ray
 
@@ -31,8 +32,10 @@ def plugin_env(monkeypatch):
     monkeypatch.setenv("SYMRL_PLUGINS", "fake_plugins")
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(TESTS), os.environ.get("PYTHONPATH", "")]))
     if folder := jax.config.jax_compilation_cache_dir:
-        monkeypatch.setenv("JAX_COMPILATION_CACHE_DIR", folder)
-        monkeypatch.setenv("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "1")
+        cache_env = {"JAX_COMPILATION_CACHE_DIR": folder}
+        enable_compile_cache(cache_env)
+        for name, value in cache_env.items():
+            monkeypatch.setenv(name, value)
 
 
 def spec_file(tmp_path):
