@@ -1,6 +1,7 @@
 """Where a compiled update's time goes on this CPU: XLA's per-op profile, and the kernel's share.
 
     python benchmarks/update_profile.py [--agent rsac] [--profile paper] [--updates 3] [--top 25]
+    … [--loops 8]   (also the ops inside each scan's step: its matmul, gates, residual stores)
     SYMRL_HUGE_PAGES=0 python benchmarks/update_profile.py …   (malloc as it ships, for the faults)
 
 It compiles the update with the optimised HLO dumped to a temporary folder, runs it under jax's
@@ -25,6 +26,7 @@ import sys  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
+from typing import Iterator  # noqa: E402
 
 # not a profile of the run's ops: the executor's own spans, which contain them
 WRAPPERS = ("ThunkExecutor", "Threadpool", "H2D")
@@ -38,16 +40,43 @@ def op_sources(dump: Path) -> dict[str, tuple[str, str]]:
             for m in map(OP_LINE.match, hlo.read_text().splitlines()) if m}
 
 
-def top_level_ns(events) -> collections.Counter:
-    """Nanoseconds per op name over events that no other (non-wrapper) event contains."""
-    spans = sorted((e.start_ns, e.start_ns + e.duration_ns, e.name) for e in events
-                   if not e.name.startswith(WRAPPERS))
-    total, end = collections.Counter(), -1
+def op_spans(events) -> list[tuple[int, int, str]]:
+    """(start, stop, name) of the ops among `events`, in order, the executor's wrappers left out."""
+    return sorted((e.start_ns, e.start_ns + e.duration_ns, e.name) for e in events
+                  if not e.name.startswith(WRAPPERS))
+
+
+def outermost(spans: list[tuple[int, int, str]]) -> Iterator[tuple[int, int, str]]:
+    """The spans (sorted) that no earlier span contains."""
+    end = -1
     for start, stop, name in spans:
         if start >= end:
-            total[name] += stop - start
+            yield start, stop, name
             end = stop
+
+
+def top_level_ns(events) -> collections.Counter:
+    """Nanoseconds per op name over events that no other (non-wrapper) event contains."""
+    total = collections.Counter()
+    for start, stop, name in outermost(op_spans(events)):
+        total[name] += stop - start
     return total
+
+
+def add_loop_bodies(events, bodies: dict[str, tuple[collections.Counter, collections.Counter]]
+                    ) -> None:
+    """Add to `bodies`, per top-level `while` (one LSTM scan), the nanoseconds and calls of each
+    op at the top of its body, so that a scan's step splits into its matmul, gates and residual
+    stores.  One update may run on any of XLA's threads, so every thread's events add up."""
+    spans = op_spans(events)
+    for loop in outermost(spans):
+        if not loop[2].startswith("while"):
+            continue
+        inside = [s for s in spans if loop[0] <= s[0] and s[1] <= loop[1] and s != loop]
+        ns, calls = bodies.setdefault(loop[2], (collections.Counter(), collections.Counter()))
+        for start, stop, name in outermost(inside):
+            ns[name] += stop - start
+            calls[name] += 1
 
 
 def faults_per_update(name: str, profile: str, updates: int) -> tuple[float, float, float, float]:
@@ -80,6 +109,8 @@ def main() -> None:
     parser.add_argument("--profile", choices=("cpu", "paper"), default="paper")
     parser.add_argument("--updates", type=int, default=3)
     parser.add_argument("--top", type=int, default=25)
+    parser.add_argument("--loops", type=int, default=0, metavar="N",
+                        help="also the N costliest ops inside each scan's body, per scan")
     args = parser.parse_args()
     from symrl.cores import pin_to_one_core
     from symrl.hugepages import reexec_with_huge_pages
@@ -102,10 +133,13 @@ def main() -> None:
     jax.profiler.stop_trace()
     profile = _profile_data.ProfileData.from_file(str(next(trace.rglob("*.xplane.pb"))))
     per_op = collections.Counter()
+    bodies: dict[str, tuple[collections.Counter, collections.Counter]] = {}
     for plane in profile.planes:
         for line in plane.lines:
             if "XLA" in line.name:        # XLA's threads, not the Python trace
                 per_op.update(top_level_ns(line.events))
+                if args.loops:
+                    add_loop_bodies(line.events, bodies)
     sources = op_sources(dump)
     scale = 1e-6 / args.updates
     kinds = collections.Counter()
@@ -123,6 +157,13 @@ def main() -> None:
     for name, ns in per_op.most_common(args.top):
         shape, source = sources.get(name, ("", ""))
         print(f"| {name} | {ns * scale:.1f} | `{shape}` | {source.removeprefix('jit(_update)/')} |")
+    for loop, (ns, calls) in sorted(bodies.items(), key=lambda item: -per_op[item[0]]):
+        print(f"\n{loop}: {per_op[loop] * scale:.2f} ms per update, {sum(ns.values()) * scale:.2f} "
+              f"in its body's ops\n\n| op | ms per update | calls per update | µs a call | shape |"
+              f"\n|---|---:|---:|---:|---|")
+        for name, op_ns in ns.most_common(args.loops):
+            print(f"| {name} | {op_ns * scale:.2f} | {calls[name] / args.updates:.0f} | "
+                  f"{op_ns / calls[name] / 1e3:.1f} | `{sources.get(name, ('', ''))[0]}` |")
 
 
 if __name__ == "__main__":
