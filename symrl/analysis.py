@@ -43,6 +43,22 @@ def expand_run_dirs(paths: Sequence[str]) -> list[Path]:
     return found
 
 
+def skipped_csvs(paths: Sequence[str]) -> list[str]:
+    """One line per CSV named by or below `paths` that `expand_run_dirs` leaves out, saying why:
+    a committed result that no spec describes would otherwise vanish from a table unseen."""
+    found = {csv for p in map(Path, paths)
+             for csv in ([p] if p.suffix == ".csv" and p.is_file() else p.glob("**/*.csv"))}
+    lines = []
+    for csv in sorted(found):
+        if csv.name == rundir.METRICS_FILE:
+            if not (csv.parent / rundir.SPEC_FILE).exists():
+                lines.append(f"{csv}: skipped, no {rundir.SPEC_FILE} beside it")
+        elif rundir.exported_stem(csv) is None:
+            spec = rundir.run_file(csv.with_suffix(""), rundir.SPEC_FILE).name
+            lines.append(f"{csv}: skipped, no {spec} beside it")
+    return lines
+
+
 def _labels(records: Sequence[dict]) -> list[tuple[str, str]]:
     """(spec file stem, agent) of each run's spec.yaml record.  Runs of one spec and agent whose
     resolved specs differ other than in the seed (a `--set` override) are different curves: the

@@ -133,16 +133,24 @@ def cmd_eval(args: argparse.Namespace) -> int:
     return 0
 
 
+def _results(paths: Sequence[str]) -> list[Path]:
+    """The runs that plot and table read, after a warning line for each CSV they leave out."""
+    from symrl.analysis import expand_run_dirs, skipped_csvs
+    for line in skipped_csvs(paths):
+        print(f"symrl: warning: {line}", file=sys.stderr)
+    return expand_run_dirs(paths)
+
+
 def cmd_plot(args: argparse.Namespace) -> int:
-    from symrl.analysis import expand_run_dirs, plot
-    print(plot(expand_run_dirs(args.runs), Path(args.out), title=args.title, metric=args.metric,
+    from symrl.analysis import plot
+    print(plot(_results(args.runs), Path(args.out), title=args.title, metric=args.metric,
                one_panel=args.one_panel, budget=args.budget))
     return 0
 
 
 def cmd_table(args: argparse.Namespace) -> int:
-    from symrl.analysis import expand_run_dirs, seed_table, table, variant_table
-    runs = expand_run_dirs(args.runs)
+    from symrl.analysis import seed_table, table, variant_table
+    runs = _results(args.runs)
     if args.by:
         lines = variant_table(runs, args.by, args.budget)
     else:
