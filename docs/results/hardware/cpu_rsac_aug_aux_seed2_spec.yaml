@@ -34,6 +34,12 @@ spec:
         - -0.05
         - 0.1
         max_step_m: 0.012
+      hidden_state: false
+      hole_error_m: 0.03
+      wrist_friction_nm: 0.0
+      wrist_bend_nm_per_rad: 0.64
+      ft_sensor: before_wrist
+      tare: true
   group: FxyR4
   agent:
     name: rsac_aug_aux

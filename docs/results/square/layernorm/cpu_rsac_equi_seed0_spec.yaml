@@ -15,6 +15,11 @@ spec:
       n_substeps: 50
       expert_style: human
       dynamics: damped
+      torque_kind: pseudovector
+      hidden_state: false
+      hole_error_m: 0.03
+      wrist_friction_nm: 0.0
+      wrist_bend_nm_per_rad: 0.64
   group: FxyR4
   agent:
     name: rsac_equi
