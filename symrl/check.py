@@ -1,4 +1,7 @@
-"""`symrl check`: a spec is valid, its representations are homomorphisms, its group a symmetry."""
+"""`symrl check`: a spec is valid, its representations are homomorphisms, its group a symmetry.
+
+`prove_symmetry` is the one proof: `symrl run`, `symrl sweep` and the runner call it too, so all
+of them refuse a group that is not a symmetry of the task with the same line."""
 
 from __future__ import annotations
 
@@ -6,7 +9,7 @@ from typing import Any
 
 import sympy as sp
 
-from symrl.api import Spaces
+from symrl.api import Spaces, Task
 from symrl.cpu_limit import cpu_limit
 from symrl.groups import FiniteGroup, shipped_group_names
 from symrl.errors import SymmetryError, SymrlError
@@ -21,6 +24,21 @@ def check_spec(spec: Spec) -> list[str]:
     """Raise a SymrlError on the first problem; return the report lines otherwise."""
     task = build_task(spec)
     group = spec.group
+    spaces = prove_symmetry(spec, task)
+    return [f"{spec.source}: ok",
+            f"task {spec.task.name}: observation {spaces.obs_dim}-D "
+            f"({', '.join(f'{f.name}:{f.kind}' for f in task.obs_layout.fields)}), "
+            f"action {spaces.action_dim}-D",
+            f"group {group.name}: order {group.order}, proven a symmetry of the task",
+            *_compared_with_largest(task, group),
+            f"agent {spec.agent.name}, profile {spec.profile}, {spec.train.env_steps} env steps"]
+
+
+def prove_symmetry(spec: Spec, task: Task) -> Spaces:
+    """The spec's group acting on the task's observation and action, proven a symmetry of the
+    task; else one SymmetryError line naming the file and the group.  Training with a group that
+    is not a symmetry would augment with transitions the task cannot produce."""
+    group = spec.group
     too_slow = lambda: SymmetryError(f"{spec.source}: the exact symmetry proof took more than "
                                      f"{PROOF_SECONDS:g} s of CPU time")
     try:  # the task's own proof first: its message names the offending element
@@ -33,13 +51,7 @@ def check_spec(spec: Spec) -> list[str]:
         if not is_homomorphism(rho, group):
             raise SymmetryError(f"{spec.source}: the {what} representation of {group.name} is not "
                                 "a homomorphism")
-    return [f"{spec.source}: ok",
-            f"task {spec.task.name}: observation {spaces.obs_dim}-D "
-            f"({', '.join(f'{f.name}:{f.kind}' for f in task.obs_layout.fields)}), "
-            f"action {spaces.action_dim}-D",
-            f"group {group.name}: order {group.order}, proven a symmetry of the task",
-            *_compared_with_largest(task, group),
-            f"agent {spec.agent.name}, profile {spec.profile}, {spec.train.env_steps} env steps"]
+    return spaces
 
 
 def largest_group_lines(task: Any) -> list[str]:

@@ -181,6 +181,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     agents = args.agents.split(",") if args.agents else [None]
     grid = sweep.jobs(args.specs, agents, sweep.parse_seeds(args.seeds), args.profile,
                       args.overrides, args.runs_root)
+    sweep.prove_grid(grid)
     if args.backend == "ray":
         results = sweep.run_ray(grid, args.address, args.workers)
     else:

@@ -14,7 +14,7 @@ import json
 import math
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable
 
@@ -26,6 +26,7 @@ import numpy as np
 from symrl import atomic_file, checkpoint, registry, rundir
 from symrl.api import Agent, Spaces
 from symrl.buffer import Episode, EpisodeBuffer
+from symrl.check import prove_symmetry
 from symrl.demo_cache import demos_for_run
 from symrl.errors import DataError, SymrlError
 from symrl.groups import load_group
@@ -52,16 +53,21 @@ def observation_kind(spec: Spec) -> str:
 def build_spaces(task: Any, spec: Spec) -> Spaces:
     """The agent's view of the task: the spec's group acting on observation and action.
 
-    A state-observation agent gets the trivial group: its state has no declared field layout.
+    The group is proven a symmetry of the task first, as `symrl check` proves it, so nothing
+    trains with a wrong one (SymmetryError).  A state-observation agent then gets the trivial
+    group: its state has no declared field layout.
     """
+    proven = prove_symmetry(spec, task)
     bounds = getattr(task, "return_bounds", None)
     if observation_kind(spec) == "state":
         layout = Layout.of([("state", "scalar", task.state_dim)])
         return Spaces.build(layout, task.action_layout, load_group(TRIVIAL_GROUP), bounds)
-    return Spaces.build(task.obs_layout, task.action_layout, spec.group, bounds)
+    return replace(proven, return_bounds=bounds)
 
 
 def build(spec: Spec) -> tuple[Any, Spaces, Agent]:
+    """Task, spaces and agent; a group that is not a symmetry of the task raises SymmetryError
+    before the agent is built."""
     task = build_task(spec)
     spaces = build_spaces(task, spec)
     agent = registry.get_agent(spec.agent.name).factory(spec.agent.params, spaces)

@@ -10,12 +10,14 @@ import concurrent.futures as futures
 import multiprocessing
 import os
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Sequence
 
+from symrl.check import prove_symmetry
 from symrl.compile_cache import CACHE_ENV
 from symrl.cores import pin_worker, share_queue
 from symrl.errors import SpecError
+from symrl.spec import Spec, build_task, load_spec
 
 
 # what Ray workers must see too: plugins, the compile cache, malloc's huge pages
@@ -52,13 +54,25 @@ def jobs(specs: Sequence[str], agents: Sequence[str | None], seeds: Sequence[int
             for s in specs for a in agents for k in seeds]
 
 
+def job_spec(job: Job) -> Spec:
+    """The spec one grid point runs: its file with the sweep's overrides and its own seed."""
+    return load_spec(job.spec, [*job.overrides, f"train.seed={job.seed}"], profile=job.profile,
+                     agent=job.agent)
+
+
+def prove_grid(grid: Sequence[Job]) -> None:
+    """Prove every grid point's group a symmetry of its task here, before any worker starts: a
+    wrong group is then refused at once, not from a worker after the other runs have trained.
+    The seed changes neither the task nor the group, so each point is proven once over seeds."""
+    for job in dict.fromkeys(replace(job, seed=0) for job in grid):
+        spec = job_spec(job)
+        prove_symmetry(spec, build_task(spec))
+
+
 def run_job(job: Job) -> dict[str, Any]:
     """Run (or resume) one grid point quietly; return its final evaluation."""
     from symrl.runner import Runner
-    from symrl.spec import load_spec
-    spec = load_spec(job.spec, [*job.overrides, f"train.seed={job.seed}"], profile=job.profile,
-                     agent=job.agent)
-    runner = Runner(spec, runs_root=job.runs_root, quiet=True)
+    runner = Runner(job_spec(job), runs_root=job.runs_root, quiet=True)
     history = runner.run()
     last = history[-1] if history else {}
     return {"run_dir": str(runner.run_dir), "success_rate": last.get("success_rate"),
