@@ -22,7 +22,8 @@ Curve = tuple[np.ndarray, np.ndarray, np.ndarray, int]   # env steps, mean, std,
 
 def expand_run_dirs(paths: Sequence[str]) -> list[Path]:
     """Runs given directly or found below the given folders (runs/square_FxyR4): run
-    directories, and runs exported to a results folder (docs/results/fig5), named by their stem.
+    directories, and runs exported to a results folder (docs/results/fig5), named by their stem
+    or by any of their files, each run once (a shell glob `cpu_rsac_seed*` names all three).
 
     Below a folder, runs that have not evaluated yet are left out, so a sweep in progress can be
     plotted; a run named directly must have metrics.
@@ -40,7 +41,7 @@ def expand_run_dirs(paths: Sequence[str]) -> list[Path]:
                         if rundir.run_file(r, rundir.METRICS_FILE).exists())
     if not found:
         raise DataError(f"{', '.join(paths)}: no run directories found (no {rundir.SPEC_FILE})")
-    return found
+    return list(dict.fromkeys(found))
 
 
 def skipped_csvs(paths: Sequence[str]) -> list[str]:
@@ -189,8 +190,9 @@ class _TableEntry(NamedTuple):
     area: float           # success_area
 
 
-def table(runs: Sequence[Path], budget: int | None = None) -> list[str]:
-    """The paper's Table II: converged episode length (mean of the last evaluations) vs demos.
+def table(runs: Sequence[Path], budget: int | None = None, markdown: bool = False) -> list[str]:
+    """The paper's Table II: converged episode length (mean of the last evaluations) vs demos,
+    as aligned text or, with `markdown`, as a markdown table (for a README).
 
     The last column is each run's `success_area`, as mean ± std over seeds: agents that all end
     at 100 % differ there.
@@ -205,13 +207,22 @@ def table(runs: Sequence[Path], budget: int | None = None) -> list[str]:
                                           np.mean([r["success_rate"] for r in last]), demo,
                                           success_area(rows)))
     w = max([14] + [len(agent) for _, agent in grouped])
-    lines = [f"{'spec':22s} {'agent':{w}s} {'seeds':>5s} {'success':>8s} {'converged length':>17s} "
-             f"{'demo length':>12s} {'success over all evals':>23s}"]
+    lines = ["| spec | agent | seeds | success | converged length | demo length | "
+             "success over all evals |", "|---|---|---:|---:|---:|---:|---:|"] if markdown else [
+        f"{'spec':22s} {'agent':{w}s} {'seeds':>5s} {'success':>8s} {'converged length':>17s} "
+        f"{'demo length':>12s} {'success over all evals':>23s}"]
     for (spec, agent), values in sorted(grouped.items()):
         lengths, areas = [v.length for v in values], [v.area for v in values]
+        success = np.mean([v.success for v in values])
         demo = next((v.demo for v in values if v.demo), None)
+        if markdown:
+            demo_text = f"{demo['mean_length']:.1f}" if demo else ABSENT
+            lines.append(f"| {spec} | {agent} | {len(values)} | {success:.2f} | "
+                         f"{np.mean(lengths):.1f} ± {np.std(lengths):.1f} | {demo_text} | "
+                         f"{np.mean(areas):.2f} ± {np.std(areas):.2f} |")
+            continue
         demo_text = f"{demo['mean_length']:.1f}" if demo else "-"
-        lines.append(f"{spec:22s} {agent:{w}s} {len(values):5d} {np.mean([v.success for v in values]):8.2f} "
+        lines.append(f"{spec:22s} {agent:{w}s} {len(values):5d} {success:8.2f} "
                      f"{np.mean(lengths):9.1f} ± {np.std(lengths):5.1f} {demo_text:>12s} "
                      f"{np.mean(areas):16.2f} ± {np.std(areas):4.2f}")
     return lines

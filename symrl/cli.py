@@ -154,7 +154,8 @@ def cmd_table(args: argparse.Namespace) -> int:
     if args.by:
         lines = variant_table(runs, args.by, args.budget)
     else:
-        lines = seed_table(runs, budget=args.budget) if args.seeds else table(runs, args.budget)
+        lines = seed_table(runs, budget=args.budget) if args.seeds else table(runs, args.budget,
+                                                                              args.markdown)
     print("\n".join(lines))
     return 0
 
@@ -266,6 +267,9 @@ def build_parser() -> argparse.ArgumentParser:
                                     "and the success over all evaluations (mean ± std over seeds).")
     tb.add_argument("runs", nargs="+", help="run directories, exported runs or folders of either")
     tb.add_argument("--budget", type=int, metavar="ENV_STEPS", help=BUDGET_HELP)
+    tb.add_argument("--markdown", action="store_true",
+                    help="the summary table as markdown, for a README (--seeds and --by always "
+                         "print markdown)")
     mode = tb.add_mutually_exclusive_group()
     mode.add_argument("--seeds", action="store_true",
                       help="one markdown row per run instead: first ≥ 90 %% success, the end, wall time")
