@@ -3,7 +3,7 @@
 The controller reads only the current 9-D observation (the arm tip's position in the hole
 frame the robot believes in) and steers the tip onto the hole axis:
 a_xy = clip(-gain · tip_xy / 1 cm, -1, 1); a_z = descent once |tip_xy| < tol, else 0.
-The same rule was run on the authors' simulator (../shared/reference-facts.md §9), whose table
+The same rule was run on the authors' simulator (docs/reference-simulator.md §7), whose table
 is the target that the `authors` dynamics are matched against.
 
     python benchmarks/memoryless_baseline.py table -n 100 [--variant damped|authors|hidden]
@@ -36,12 +36,12 @@ from symrl.tasks.peg_in_hole import task as tsk
 SHAPES = ("square", "round", "hexagon", "triangle", "pentagon")
 VARIANTS = {"damped": {"dynamics": "damped"}, "authors": {"dynamics": "authors"},
             "hidden": {"dynamics": "authors", "hidden_state": True}}
-# §9 of the reference facts: successes of 20 (seeds 1000-1019), tol 4 mm, descent -0.5.
+# docs/reference-simulator.md §7: successes of 20 (seeds 1000-1019), tol 4 mm, descent -0.5.
 REFERENCE = {0.35: {"square": 20, "round": 19, "hexagon": 19, "triangle": 15, "pentagon": 19},
              0.7: {"square": 11, "round": 4, "hexagon": 2, "triangle": 2, "pentagon": 4}}
 CONTACT_N = 1.0
 HEADER = ["# Is the task a true POMDP? A memoryless controller on each variant", "",
-          "The controller and the reference's counts are those of ../shared/reference-facts.md §9 "
+          "The controller and the reference's counts are those of docs/reference-simulator.md §7 "
           "(the authors' simulator, 20 episodes per cell, seeds 1000-1019): a_xy = clip(-gain · "
           "tip_xy / 1 cm, -1, 1), a_z = -0.5 once |tip_xy| < 4 mm. Ours: seeds 1000 on, scaled to "
           "20. docs/task-variants.md reads these numbers; symmetry_one_step_authors.md and "
@@ -103,7 +103,7 @@ def scaled(successes: int, n: int) -> float:
 
 
 def controller_table(variant: str, n: int) -> tuple[list[str], float, float]:
-    """The §9 table on one variant, scaled to 20 episodes, beside the reference's counts; then
+    """The reference's table (docs/reference-simulator.md §7) on one variant, scaled to 20 episodes, beside the reference's counts; then
     how much each cell touched: episodes above 1 N, steps above 1 N, median peak force."""
     header = [f"| gain | {' | '.join(SHAPES)} |", "|---|" + "---:|" * len(SHAPES)]
     success, contact, diffs = list(header), list(header), []

@@ -1,10 +1,12 @@
 """symrl's update time against the authors' PyTorch agent, side by side on one core, in one sitting.
 
     python benchmarks/update_speed_vs_reference.py [--rounds 2] [--iters 5] \
-        [--reference ../shared/reference-bench] [--out benchmarks/results/update_vs_reference.md]
+        --reference DIR [--out benchmarks/results/update_vs_reference.md]
 
-Each round times the reference (`run.sh --threads 1`: RSAC and RSAC-Aug-Aux, 32 × 200-step
-episodes, FxyR4) and then symrl's paper-profile RSAC, RSAC-Aug-Aux and RSAC-Equi
+DIR is the reference's timing harness, kept outside the repository: a folder whose `run.sh`
+installs the authors' agent and times its update (the sittings before 2026-12-24 found it at a
+default path outside the repository).  Each round times the reference (`run.sh --threads 1`:
+RSAC and RSAC-Aug-Aux, 32 × 200-step episodes, FxyR4) and then symrl's paper-profile RSAC, RSAC-Aug-Aux and RSAC-Equi
 (benchmarks/agent_update_speed.py), both on the same one CPU: XLA's one-thread flags alone
 left symrl's update on two cores of a 2-core VM (symrl/cores.py).  Rounds alternate the two,
 so a change in the machine's load shows up as a difference between rounds, not as a difference
@@ -64,7 +66,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--iters", type=int, default=5)
-    parser.add_argument("--reference", type=Path, default=Path("../shared/reference-bench"))
+    parser.add_argument("--reference", type=Path, required=True,
+                        help="the folder of the reference's timing harness (run.sh)")
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results/update_vs_reference.md"))
     args = parser.parse_args()
     reexec_with_huge_pages()
@@ -90,7 +93,7 @@ def main() -> None:
               "torch.set_num_threads(1)). Median of "
               f"{args.iters} updates after warm-up; paper batch: 32 × 200-step episodes, FxyR4.",
               "", "    python benchmarks/update_speed_vs_reference.py "
-              f"--rounds {args.rounds} --iters {args.iters}", ""]
+              f"--rounds {args.rounds} --iters {args.iters} --reference DIR", ""]
     report.add_section(args.out, "Update time against the reference, side by side",
                        f"{report.cpu_model()}, {datetime.date.today()}", [*header, *lines])
 
