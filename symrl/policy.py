@@ -9,7 +9,7 @@ import numpy as np
 from symrl import checkpoint, rundir
 from symrl.errors import DataError
 from symrl.runner import build, make_actor, observation_kind, rollout
-from symrl.spec import Spec, spec_from_data
+from symrl.spec import Spec, spec_from_record
 
 
 class TrainedPolicy:
@@ -21,8 +21,7 @@ class TrainedPolicy:
             raise DataError(f"{self.run_dir}: an exported run keeps no policy; evaluate its run "
                             "directory instead")
         stored = rundir.read_spec(self.run_dir)
-        self.spec: Spec = spec_from_data(stored["spec"], str(self.run_dir / rundir.SPEC_FILE),
-                                         name=Path(stored.get("source", "run")).stem)
+        self.spec: Spec = spec_from_record(stored, str(self.run_dir / rundir.SPEC_FILE))
         rundir.refuse_legacy(self.run_dir)
         path = self.run_dir / rundir.POLICY_FILE
         if not path.exists():

@@ -118,19 +118,44 @@ def find_spec_file(name_or_path: str) -> Path:
 
 def load_spec(name_or_path: str, overrides: Sequence[str] = (), profile: str | None = None,
               agent: str | None = None) -> Spec:
-    """Read, override and validate a spec.  overrides: 'dotted.key=value' strings (YAML values)."""
+    """Read, override and validate a spec.  overrides: 'dotted.key=value' strings (YAML values).
+
+    A run's record (a run directory's spec.yaml, or a results folder's <stem>_spec.yaml) is a
+    spec too, the one that reruns that run (`spec_from_record`).
+    """
     path = find_spec_file(name_or_path)
     source = str(path)
     try:
         data = yaml.safe_load(path.read_text())
     except yaml.YAMLError as exc:
         raise SpecError(f"{source}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    if is_record(data):
+        return spec_from_record(data, source, overrides, profile, agent)
     return spec_from_data(data, source, overrides, profile, agent, name=path.stem)
+
+
+def is_record(data: Any) -> bool:
+    """Whether YAML data is a run's record ({spec: resolved spec, source, versions, ...}) rather
+    than a spec, which has a `task` section and no `spec`."""
+    return isinstance(data, dict) and "spec" in data and "task" not in data
+
+
+def spec_from_record(record: dict[str, Any], source: str, overrides: Sequence[str] = (),
+                     profile: str | None = None, agent: str | None = None) -> Spec:
+    """The spec that reruns a recorded run: its resolved spec as recorded, named after the spec
+    file that made it, so that it runs into the same runs/<spec>/<agent>/seed<k>/.  The recorded
+    profile is a label, not applied again: it was applied when the run was made, and a profile's
+    values change over time (`cpu` gained LayerNorm).  A `profile` given here is applied."""
+    name = Path(str(record.get("source") or source)).stem
+    return spec_from_data(record["spec"], source, overrides, profile, agent, name=name,
+                          resolved=True)
 
 
 def spec_from_data(data: Any, source: str, overrides: Sequence[str] = (),
                    profile: str | None = None, agent: str | None = None,
-                   name: str = "spec") -> Spec:
+                   name: str = "spec", resolved: bool = False) -> Spec:
+    """Validate spec data; `resolved`: the data is a resolved spec, whose recorded profile is
+    applied already (`spec_from_record`)."""
     if not isinstance(data, dict):
         raise SpecError(f"{source}: expected a mapping with sections {', '.join(SECTIONS[:5])}")
     data = copy.deepcopy(data)
@@ -158,7 +183,7 @@ def spec_from_data(data: Any, source: str, overrides: Sequence[str] = (),
         _set(probe, dotted, value, source)
     task_plugin = _plugin(probe, "task", source, registry.get_task)
     agent_plugin = _plugin(probe, "agent", source, registry.get_agent)
-    for dotted, value in PROFILES[profile_name].items():
+    for dotted, value in (PROFILES[profile_name] if profile or not resolved else {}).items():
         if dotted.startswith("agent.params.") and not _has_field(agent_plugin.config, dotted[13:]):
             continue
         if isinstance(value, Cap):
