@@ -95,9 +95,9 @@ def test_the_peg_end_hangs_off_the_arm_tip_in_a_random_direction():
     np.testing.assert_array_equal(damped.physics.hole_pos(), 0.0)
 
 
-def _compression_after_pressing(dynamics: str) -> tuple[float, float]:
+def _compression_after_pressing(**params) -> tuple[float, float]:
     """(wrist compression m, |force| N) after pushing the tip 4 cm into the plate."""
-    env = _task(dynamics=dynamics).make_env(0)
+    env = _task(**params).make_env(0)
     env.reset()
     tsk.place_arm(env.physics, np.array([0.05, 0.0, 0.005]))   # the peg end just above the plate
     for _ in range(9):
@@ -105,19 +105,29 @@ def _compression_after_pressing(dynamics: str) -> tuple[float, float]:
     return env.physics.named.data.qpos["wrist_z"][0], float(np.linalg.norm(env.physics.wrench_hole()[0]))
 
 
-def test_the_authors_wrist_is_preloaded_and_stiff_in_compression():
-    """Their adapter rests on the flange (about 0.7 mm into the contact, 5.8 N): ours rests
-    0.6 mm into its stop and gives far less than the bare 4000 N/m springs under a push."""
-    env = _task().make_env(0)
+def _rest_in_stop(**params) -> float:
+    env = _task(**params).make_env(0)
     env.reset()
     tsk.place_arm(env.physics, np.array([0.05, 0.0, 0.05]))
     for _ in range(3):
         env.step(np.zeros(3))
-    assert 0.3e-3 < env.physics.named.data.qpos["wrist_z"][0] < 1e-3
-    stiff, force = _compression_after_pressing("authors")
-    soft, soft_force = _compression_after_pressing("damped")
-    assert force > 40.0 and soft_force > 40.0
-    assert stiff / force < 0.5 * soft / soft_force   # 86 against 223 µm/N when written
+    return env.physics.named.data.qpos["wrist_z"][0]
+
+
+def test_the_wrist_rests_on_its_stop_and_is_stiff_in_compression():
+    """Their adapter rests on the flange (about 0.7 mm into the contact, 5.8 N).  The solid
+    cell's stop is the adapter's contact with the arm, as stiff as the cell's contacts: the
+    preloaded `authors` wrist rests less than 0.3 mm into it (pass_through's MuJoCo-default stop,
+    0.6 mm).  Under a push, every stopped wrist gives far less than the bare 4000 N/m springs
+    of pass_through's `damped`, which has no stop."""
+    assert 0.0 < _rest_in_stop() < 0.3e-3
+    assert 0.3e-3 < _rest_in_stop(contact="pass_through") < 1e-3
+    soft, soft_force = _compression_after_pressing(dynamics="damped", contact="pass_through")
+    assert soft_force > 40.0
+    for params in ({}, {"dynamics": "damped"}, {"contact": "pass_through"}):
+        stiff, force = _compression_after_pressing(**params)
+        assert force > 40.0
+        assert stiff / force < 0.5 * soft / soft_force, params   # 86 against 223 µm/N when written
 
 
 def _tilt_deg_under_1_n_sideways(**params) -> float:

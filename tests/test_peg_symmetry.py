@@ -70,14 +70,14 @@ def test_non_planar_group_is_rejected(tasks):
         tasks["square"].check_symmetry(load_group("D4z"))
 
 
-def _trajectory(task, seed: int):
+def _trajectory(task, seed: int, min_force_n: float = 2.0):
     """(state, action, next observation, contacts) at every control step of the first successful
-    expert episode from `seed` on that presses the peg on the plate (the expert often inserts
-    without touching)."""
+    expert episode from `seed` on that presses the peg on the plate harder than `min_force_n`
+    (the expert often inserts without touching)."""
     for trial in range(seed, seed + 30):
         env, out = _expert_episode(task, trial)
         forces = [np.linalg.norm(o[3:6]) * tsk.FORCE_SCALE_N for _, _, o, _ in out]
-        if max(forces) > 2.0:
+        if max(forces) > min_force_n:
             return env, out
     raise AssertionError("no contact-rich expert episode in 30 seeds")
 
@@ -138,7 +138,7 @@ def test_torque_as_polar_vector_fails_under_reflection(tasks):
     assert [f.kind for f in wrong.fields] == ["vector", "vector", "vector"]
     rho_right = representation(task.obs_layout, group)[1]
     rho_wrong = representation(wrong, group)[1]
-    env, traj = _trajectory(task, seed=3)
+    env, traj = _trajectory(task, seed=3, min_force_n=5.0)   # torques well above the tolerance
     err_right = err_wrong = 0.0
     for state, action, next_obs, _ in traj[::STATE_EVERY]:
         got = _step_from(env, state, group.matrices[1], representation(task.action_layout, group)[1] @ action)

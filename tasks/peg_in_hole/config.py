@@ -13,6 +13,7 @@ from typing import Literal
 import numpy as np
 
 from symrl.errors import SpecError
+from symrl.tasks.peg_in_hole.contact import ContactName
 from symrl.tasks.peg_in_hole.safety import SafetyLimits
 
 PartName = Literal["triangle", "square", "pentagon", "hexagon", "round", "custom"]
@@ -105,6 +106,10 @@ class PegInHoleConfig:
     # adapter is preloaded onto the flange, tilts 1-4°/N (reference facts §1.3); a stiffer value
     # is the ablation that measures what that difference costs.
     wrist_bend_nm_per_rad: float = field(default=0.64, metadata={"gt": 0.0, "max": 100.0})
+    # What in the cell is solid (contact.py): "solid", a cell a robot could have, or
+    # "pass_through", the model of every run before 2026-12-24, whose arm and wrist collide with
+    # nothing (docs/task-variants.md, "Contact models").
+    contact: ContactName = "solid"
 
     def __post_init__(self) -> None:
         if self.clearance_m <= 0:

@@ -25,7 +25,9 @@ below the plate's top surface and within the hole's inscribed circle laterally.
 Episode end: success or the arm tip leaving the workspace disk (|tip_xy| ≥ 15 cm) terminate
 (discount 0); the time limit truncates (discount 1).  A diverging simulation (NaN or a MuJoCo
 instability warning) ends the episode with reward 0 and discount 0, the last finite observation,
-and sets `env.diverged` (and increments `env.divergences`) for the runner to count.
+and sets `env.diverged` (and increments `env.divergences`) for the runner to count.  A state
+that a solid cell could not reach (solidity.py) sets `env.impossible` to what it was, once an
+episode, and increments `env.impossible_episodes`: counted and reported, never silent.
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ from dm_control.rl import control
 from dm_control.suite import base
 from dm_env import specs
 
-from symrl.tasks.peg_in_hole import model as mdl
+from symrl.tasks.peg_in_hole import model as mdl, solidity
 from symrl.tasks.peg_in_hole.config import PegInHoleConfig
 
 CONTROL_TIMESTEP_S = 0.1
@@ -158,6 +160,11 @@ class PegInHole(base.Task):
         return in_hole(physics.site_in_hole("peg_end"), self._config.insertion_depth_m,
                        self._hole_inradius)
 
+    def solid_violation(self, physics: Physics) -> str | None:
+        """What in this state a solid cell could not reach (solidity.py), or None."""
+        return solidity.violation(physics, self._config.hole_depth_m, self.hole_circumradius,
+                                  self._config.plate_radius_m)
+
     @staticmethod
     def left_workspace(physics: Physics) -> bool:
         tip = physics.site_pos("arm_tip")
@@ -197,16 +204,16 @@ def random_lift(random: np.random.RandomState) -> np.ndarray:
 def place_arm(physics: Physics, tip: np.ndarray) -> None:
     """Reset the physics with the arm tip (and its servo target) at `tip`, the wrist at rest."""
     hanging = mdl.WRIST_MASS_KG + mdl.FT_MASS_KG + mdl.PEG_MASS_KG
-    preloaded = bool(physics.named.model.jnt_limited["wrist_z"])
+    stopped = bool(physics.named.model.jnt_limited["wrist_z"])
     with physics.reset_context():
         physics.named.data.qpos[list(mdl.FLANGE_JOINTS)] = tip
         physics.data.ctrl[:] = tip
-        if not preloaded:
+        if not stopped:
             # Start the wrist at its static sag, so the first observation is at rest.
             sag = hanging * physics.model.opt.gravity[2] / mdl.WRIST_K_N_PER_M
             physics.named.data.qpos["wrist_z"] = sag
-    if preloaded:
-        # Where a soft stop balances the preload depends on MuJoCo's constraint softness:
+    if stopped:
+        # Where a soft stop balances the preload (or the peg's weight) depends on MuJoCo's constraint softness:
         # let the wrist settle onto it, then start from rest there, the flange at `tip`.
         physics.step(SETTLE_STEPS)
         physics.named.data.qpos[list(mdl.FLANGE_JOINTS)] = tip
@@ -255,11 +262,14 @@ class PegInHoleEnv(control.Environment):
         self._step_limit = time_limit_steps
         self.diverged = False
         self.divergences = 0
+        self.impossible: str | None = None
+        self.impossible_episodes = 0
 
     def reset(self) -> dm_env.TimeStep:
         """dm_control's reset ends with a forward pass with the actuators off, harmless at rest;
         the authors' reset leaves the arm moving, so recompute with them on, as every step does."""
         self.diverged = False
+        self.impossible = None
         super().reset()
         self.physics.forward()
         return dm_env.restart(self.task.get_observation(self.physics))
@@ -270,12 +280,16 @@ class PegInHoleEnv(control.Environment):
 
     def step(self, action: np.ndarray) -> dm_env.TimeStep:
         try:
-            return super().step(action)
+            timestep = super().step(action)
         except control.PhysicsError:
             self.diverged = True
             self.divergences += 1
             self._reset_next_step = True
             return dm_env.TimeStep(dm_env.StepType.LAST, 0.0, 0.0, self.task.last_observation.copy())
+        if self.impossible is None:
+            self.impossible = self.task.solid_violation(self.physics)
+            self.impossible_episodes += self.impossible is not None
+        return timestep
 
 
 def make_physics(root: mjcf.RootElement) -> Physics:

@@ -20,6 +20,7 @@ spec:
       hole_error_m: 0.03
       wrist_friction_nm: 0.0
       wrist_bend_nm_per_rad: 0.64
+      contact: pass_through
   group: R3
   agent:
     name: sac_state

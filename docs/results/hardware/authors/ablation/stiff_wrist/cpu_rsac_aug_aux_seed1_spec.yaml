@@ -20,6 +20,7 @@ spec:
       hole_error_m: 0.03
       wrist_friction_nm: 0.0
       wrist_bend_nm_per_rad: 2.8
+      contact: pass_through
       backend: mujoco
       calibration: null
       step_xy_m: 0.01
