@@ -160,6 +160,21 @@ def cmd_table(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_docs(args: argparse.Namespace) -> int:
+    """Rewrite the marked tables of markdown files from their commands; with --check, only say
+    which differ (exit 1), so that a table typed by hand or gone stale is caught."""
+    from symrl import marked_tables
+    paths = [Path(p) for p in args.files] or marked_tables.markdown_files()
+    if args.check:
+        stale = marked_tables.stale(paths)
+        print("\n".join(stale or [f"{len(paths)} files: every marked table is what its command prints"]))
+        return 1 if stale else 0
+    for path in paths:
+        if changed := marked_tables.refresh(path):
+            print(f"{path}: {changed} table{'s' if changed > 1 else ''} rewritten")
+    return 0
+
+
 def cmd_export(args: argparse.Namespace) -> int:
     """Finished runs into a results folder as flat files that table and plot read again."""
     from symrl import rundir
@@ -196,6 +211,7 @@ COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "groups": cmd_groups, "check": cmd_check, "run": cmd_run, "demos": cmd_demos,
     "render": cmd_render, "eval": cmd_eval, "plot": cmd_plot, "table": cmd_table,
     "replay": cmd_replay, "export": cmd_export, "sweep": cmd_sweep, "symmetries": cmd_symmetries,
+    "docs": cmd_docs,
 }
 
 
@@ -276,6 +292,15 @@ def build_parser() -> argparse.ArgumentParser:
     mode.add_argument("--by", action="append", metavar="KEY",
                       help="one row per agent, one column per value of this dotted spec key "
                            "(repeatable), e.g. --by task.params.dynamics: what a variant changes")
+    dc = sub.add_parser("docs", help="rewrite the marked tables of README.md and docs/ from their commands",
+                        description="A marked table sits between <!-- table: COMMAND --> and "
+                                    "<!-- /table -->, and is exactly what COMMAND (a symrl table "
+                                    "command, paths from the repository's root) prints. Rewrite "
+                                    "them all, or check them with --check.")
+    dc.add_argument("files", nargs="*", help="markdown files (default: README.md and docs/**/*.md "
+                                             "below the current folder)")
+    dc.add_argument("--check", action="store_true",
+                    help="rewrite nothing; list the tables that differ and exit 1 if any does")
     ex = sub.add_parser("export", help="copy finished runs into a results folder (CSV, spec, demos)",
                         description="Write each finished run's metrics, resolved spec and demo "
                                     "statistics as PREFIX_<agent>_seed<k>.csv, _spec.yaml and "
