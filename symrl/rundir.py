@@ -31,7 +31,8 @@ BUDGET_FIELD = "train.env_steps"
 # metrics.csv starts with these, in this order, then the training metrics A→Z: a fixed order,
 # because a row restored from a checkpoint comes back with its keys sorted.
 LEADING_COLUMNS = ("env_steps", "updates", "episodes", "success_rate", "mean_length", "mean_return",
-                   "eval_diverged", "diverged_episodes", "wall_time_s")
+                   "eval_diverged", "diverged_episodes", "eval_impossible", "impossible_episodes",
+                   "wall_time_s")
 _PACKAGES = ("symrl", "jax", "jaxlib", "dm-haiku", "optax", "distrax", "dm-control", "mujoco",
              "sympy", "numpy")
 

@@ -83,4 +83,10 @@ class RunLogger:
         self.writer.flush()
         self.note(f"eval @ {row['env_steps']} env steps: success {row['success_rate']:.2f}, "
                   f"length {row['mean_length']:.1f}, return {row['mean_return']:.2f}, "
-                  f"{row['wall_time_s']:.0f} s")
+                  f"{row['wall_time_s']:.0f} s{_impossible(row)}")
+
+
+def _impossible(row: dict[str, Any]) -> str:
+    """Episodes whose physics reached a state its world could not (env.impossible), if any."""
+    n = row.get("impossible_episodes") or 0
+    return f"; {n:.0f} episodes reached a state out of the physics' reach" if n else ""

@@ -98,6 +98,7 @@ class Rollout:
     length: int
     ret: float
     diverged: bool
+    impossible: bool = False   # the env says a state was out of its world's reach (env.impossible)
 
 
 def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], np.ndarray],
@@ -106,7 +107,8 @@ def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], 
             watch: Stopwatch | None = None) -> Rollout:
     """One episode.  A diverging simulation (PhysicsError, a non-finite observation, or the env's
     own `diverged` flag) ends the episode and drops the broken step: it is reported, never raised,
-    and never stored as a terminal transition.  `observe(env)` sees every state (e.g. to render);
+    and never stored as a terminal transition.  An env whose `impossible` is set after the episode
+    (a state its physics should not reach) marks the rollout, for the runner to count.  `observe(env)` sees every state (e.g. to render);
     `watch` times the policy ("acting") and the environment ("simulation")."""
     watch = watch or Stopwatch()
     ts = env.reset()
@@ -136,7 +138,8 @@ def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], 
     success = bool(n and discounts[-1] == 0.0 and rewards[-1] > 0.0 and not diverged)
     episode = Episode(np.stack(obs), np.stack(actions), np.asarray(rewards, np.float32),
                       np.asarray(discounts, np.float32)) if n else None
-    return Rollout(episode, success, n, float(sum(rewards)), diverged)
+    return Rollout(episode, success, n, float(sum(rewards)), diverged,
+                   getattr(env, "impossible", None) is not None)
 
 
 def make_actor(agent: Agent, state: Any, action_dim: int, next_key: Callable[[], Any],
@@ -162,6 +165,7 @@ class Counters:
     episodes: int = 0
     phase1_updates: int = 0
     diverged: int = 0
+    impossible: int = 0
     wall_time_s: float = 0.0
     next_eval: int = 0
     next_checkpoint: int = 0
@@ -217,7 +221,8 @@ class Runner:
         return {"success_rate": float(np.mean([r.success for r in results])),
                 "mean_length": float(np.mean([r.length for r in results])),
                 "mean_return": float(np.mean([r.ret for r in results])),
-                "eval_diverged": int(sum(r.diverged for r in results))}
+                "eval_diverged": int(sum(r.diverged for r in results)),
+                "eval_impossible": int(sum(r.impossible for r in results))}
 
     # ------------------------------------------------------------------ learning
     def update(self, n: int, part: str = "updates") -> None:
@@ -333,6 +338,7 @@ class Runner:
         c.env_steps += result.length
         c.episodes += 1
         c.diverged += int(result.diverged)
+        c.impossible += int(result.impossible)
         if result.episode is not None:
             self.buffer.add(result.episode)
 
@@ -360,7 +366,7 @@ class Runner:
         with self.watch("evaluation"):
             evaluated = self.evaluate()
         row = {"env_steps": c.env_steps, "updates": c.updates, "episodes": c.episodes,
-               **evaluated, "diverged_episodes": c.diverged}
+               **evaluated, "diverged_episodes": c.diverged, "impossible_episodes": c.impossible}
         c.wall_time_s += time.perf_counter() - started
         row["wall_time_s"] = round(c.wall_time_s, 3)
         row.update({f"train/{k}": v for k, v in self.last_metrics.items()})

@@ -26,12 +26,14 @@ class PointConfig:
     goal_radius: float = field(default=0.15, metadata={"gt": 0.0})
     max_steps: int = field(default=30, metadata={"min": 1})
     diverge_every: int = field(default=0, metadata={"min": 0})   # every k-th episode blows up
+    impossible_every: int = field(default=0, metadata={"min": 0})   # ... reaches an impossible state
 
 
 class PointEnv(dm_env.Environment):
     def __init__(self, config: PointConfig, seed: int, observation: str):
         self.config, self.random, self.observation = config, np.random.default_rng(seed), observation
         self.pos, self.t, self.episodes = np.zeros(2), 0, 0
+        self.impossible: str | None = None
 
     def _obs(self) -> np.ndarray:
         return np.concatenate([self.pos, [np.linalg.norm(self.pos)]]).astype(np.float32)
@@ -41,6 +43,7 @@ class PointEnv(dm_env.Environment):
         self.pos = self.config.start_radius * np.array([np.cos(angle), np.sin(angle)])
         self.t = 0
         self.episodes += 1
+        self.impossible = None
         return dm_env.restart(self._obs())
 
     def step(self, action) -> dm_env.TimeStep:
@@ -51,6 +54,9 @@ class PointEnv(dm_env.Environment):
         k = self.config.diverge_every
         if k and self.episodes % k == 0 and self.t == 3:
             self.pos = np.full(2, np.nan)   # a simulated instability
+        k = self.config.impossible_every
+        if k and self.episodes % k == 0 and self.t == 3:
+            self.impossible = "the point inside a wall"   # as the peg task's solidity guard says
         if np.linalg.norm(self.pos) < self.config.goal_radius:
             return dm_env.termination(1.0, self._obs())
         if self.t >= self.config.max_steps:

@@ -145,6 +145,17 @@ def test_diverging_episodes_are_counted_and_training_goes_on(tmp_path):
     assert np.isfinite(runner.buffer.obs).all()
 
 
+def test_episodes_in_impossible_states_are_counted_and_reported(tmp_path, capsys):
+    text = SPEC.replace("task: {name: fake_point}",
+                        "task: {name: fake_point, params: {impossible_every: 2}}")
+    history = Runner(load_spec(spec_file(tmp_path, text)), run_dir=tmp_path / "r").run()
+    assert history[-1]["impossible_episodes"] >= 3
+    assert all(row["eval_impossible"] >= 1 for row in history)   # 3 eval episodes, every other
+    assert "episodes reached a state out of the physics' reach" in capsys.readouterr().err
+    header = (tmp_path / "r" / rundir.METRICS_FILE).read_text().splitlines()[0].split(",")
+    assert header.index("impossible_episodes") == header.index("diverged_episodes") + 2
+
+
 def test_a_kill_while_a_budget_extension_rewrites_the_spec_leaves_the_run_resumable(
         tmp_path, monkeypatch):
     """The spec record is replaced whole or not at all: a kill mid-write cannot orphan the run."""
