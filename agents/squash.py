@@ -2,7 +2,7 @@
 
 `tanh` squashes each component into [-1, 1]: the box is invariant only under the signed
 permutations (D4), so for a 3- or 6-fold rotation the squashed policy cannot be equivariant
-(reference facts §7.14).  `radial` maps the planar part u of every vector / pseudovector action
+(docs/reference-simulator.md §9, item 14).  `radial` maps the planar part u of every vector / pseudovector action
 field to tanh(|u|)·u/|u| (the open unit disk, invariant under every orthogonal map of the plane,
 and the effective action set of the peg task's norm-clipped IK) and the other components by
 tanh (they are invariant or flip sign, and tanh is odd).  Radial squashing commutes with ρ_act,

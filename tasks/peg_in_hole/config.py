@@ -103,7 +103,7 @@ class PegInHoleConfig:
     wrist_friction_nm: float = field(default=0.0, metadata={"min": 0.0, "max": 1.0})
     # The soft wrist's bending stiffness (N·m/rad): 2·k·r² of the reference's springs (k 800 N/m,
     # r 2 cm).  The peg then tilts 13.6°/N at its end, where the reference's simulator, whose
-    # adapter is preloaded onto the flange, tilts 1-4°/N (reference facts §1.3); a stiffer value
+    # adapter is preloaded onto the flange, tilts 1-4°/N (docs/reference-simulator.md §5); a stiffer value
     # is the ablation that measures what that difference costs.
     wrist_bend_nm_per_rad: float = field(default=0.64, metadata={"gt": 0.0, "max": 100.0})
     # What in the cell is solid (contact.py): "solid", a cell a robot could have, or

@@ -15,7 +15,7 @@ from typing import Literal
 
 ContactName = Literal["solid", "pass_through"]
 
-# The reference's hole plates (reference-simulator.md §1.5): condim 6 (torsional and rolling
+# The reference's hole plates (docs/reference-simulator.md §3): condim 6 (torsional and rolling
 # friction) on the triangle's, hexagon's and round's, 3 on the square's and pentagon's.
 REFERENCE_CONDIM = {"triangle": 6, "square": 3, "pentagon": 3, "hexagon": 6, "round": 6}
 
@@ -35,7 +35,7 @@ class ContactModel:
 
 
 # The reference's peg turns over sideways to about 88° under 5 N of compression, its adapter
-# then lying against the arm (reference-simulator.md §1.3).  The stop sits at 85°: the arm's
+# then lying against the arm (docs/reference-simulator.md §5).  The stop sits at 85°: the arm's
 # 150 N, levered through the peg, takes a soft MuJoCo limit up to 89° (the push grid of
 # benchmarks/solid_world.py), so the peg ends where the reference's does, short of 90°.  A UR
 # e-Series limits its tool force to 150 N by default; `authors` always had that limit, `damped`

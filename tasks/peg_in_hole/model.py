@@ -191,7 +191,7 @@ def _wrist_and_peg(root: mjcf.RootElement, flange: mjcf.Element, config: PegInHo
         wrist.add("joint", name=name, type="slide", axis=axis, stiffness=WRIST_K_N_PER_M,
                   damping=WRIST_C_NS_PER_M)
     if config.dynamics == "authors" or cell.compression_stop:
-        # The adapter rests on the flange (reference-facts §1.3): the wrist cannot compress,
+        # The adapter rests on the flange (docs/reference-simulator.md §5): the wrist cannot compress,
         # and extends only once a pull exceeds the preload, which the `authors` arm has.
         wrist_z = wrist.find("joint", "wrist_z")
         wrist_z.range, wrist_z.limited = (-WRIST_EXTENSION_M, 0.0), True
