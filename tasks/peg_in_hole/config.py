@@ -7,8 +7,8 @@ faces, so every part has exactly that clearance.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Literal
+from dataclasses import dataclass, field, fields
+from typing import Any, Literal
 
 import numpy as np
 
@@ -21,6 +21,10 @@ PartName = Literal["triangle", "square", "pentagon", "hexagon", "round", "custom
 # Cartesian target, a reset that lifts the arm with one random action); "damped": symrl's first
 # task (a well-damped arm, the wrist at rest at a random start), kept for its results.
 Dynamics = Literal["authors", "damped"]
+# The fields each shape kind reads; another kind ignores them, so they must stay at their defaults.
+KIND_FIELDS = {"polygon": ("sides", "inradius", "rotation_deg"), "circle": ("radius", "segments")}
+# What only the simulated hardware task reads (the model and the scripted expert).
+SIMULATION_ONLY = ("dynamics", "contact", "wrist_bend_nm_per_rad", "expert_style")
 
 
 @dataclass(frozen=True)
@@ -58,6 +62,22 @@ class ShapeConfig:
         if self.kind != "symmetric" and self.group is not None:
             raise SpecError(f"params.shape.group: only used with kind 'symmetric' (kind is "
                             f"{self.kind!r})")
+        for kind, keys in KIND_FIELDS.items():
+            unused = [key for key in keys if self.kind != kind and moved(self, key)]
+            if unused:
+                raise SpecError(f"params.shape.{unused[0]}: only used with kind {kind!r} (kind is "
+                                f"{self.kind!r}); expected its default, {default(self, unused[0])}")
+
+
+def default(config: Any, key: str) -> Any:
+    """A dataclass field's declared default."""
+    return next(f.default for f in fields(config) if f.name == key)
+
+
+def moved(config: Any, key: str) -> bool:
+    """Whether the field is set away from its default: a resolved spec writes every key, so an
+    option that does not act in a setting may appear there, at its default."""
+    return getattr(config, key) != default(config, key)
 
 
 PARTS: dict[str, ShapeConfig] = {
@@ -122,6 +142,10 @@ class PegInHoleConfig:
         if self.insertion_depth_m > self.hole_depth_m:
             raise SpecError(f"params.insertion_depth_m: {self.insertion_depth_m} m is deeper than the "
                             f"hole (hole_depth_m = {self.hole_depth_m} m); expected ≤ hole_depth_m")
+        for key in ("hole_error_m", "wrist_friction_nm"):
+            if not self.hidden_state and moved(self, key):
+                raise SpecError(f"params.{key}: acts only in the hidden-state variant; expected "
+                                f"hidden_state: true, or its default, {default(self, key)}")
 
     @property
     def shape_config(self) -> ShapeConfig:
@@ -145,7 +169,6 @@ class PegInHoleHardwareConfig(PegInHoleConfig):
     max_episode_steps: int = field(default=50, metadata={"min": 1, "max": 100000})
     force_threshold_n: float = field(default=10.0, metadata={"gt": 0.0})
     expert_style: Literal["human", "fast"] = "fast"
-    dynamics: Dynamics = "authors"
     backend: Literal["mujoco", "ur"] = "mujoco"
     calibration: str | None = None
     step_xy_m: float = field(default=0.01, metadata={"gt": 0.0, "max": 0.05})
@@ -169,6 +192,10 @@ class PegInHoleHardwareConfig(PegInHoleConfig):
         checks = [
             (self.backend != "ur" or self.calibration is not None, "calibration",
              "backend 'ur' needs a calibration file (host, hole_pose; see docs/real-robot.md)"),
+            (self.backend == "ur" or self.calibration is None, "calibration",
+             "only used with backend 'ur' (backend is 'mujoco'); expected it unset"),
+            (not self.hidden_state, "hidden_state", "not implemented on the hardware task (its "
+             "reset puts the hole where the robot believes it is); expected false"),
             (self.backend != "ur" or self.ft_sensor == "before_wrist", "ft_sensor",
              "a robot's F/T sensor is where it is mounted, before the wrist; 'after_wrist' is a "
              "simulation ablation (backend mujoco)"),
@@ -191,6 +218,10 @@ class PegInHoleHardwareConfig(PegInHoleConfig):
              f"its low end {z_min} m is not below -insertion_depth_m ({-self.insertion_depth_m} m): "
              f"an insertion could never be reached"),
         ]
+        checks += [(self.backend != "ur" or not moved(self, key), key,
+                    f"simulation only (a robot has its own arm, wrist and cell, and no scripted "
+                    f"expert); expected its default, {default(self, key)!r}, with backend 'ur'")
+                   for key in SIMULATION_ONLY]
         for ok, key, message in checks:
             if not ok:
                 raise SpecError(f"params.{key}: {message}")
