@@ -23,11 +23,11 @@ import jax
 from dm_control.rl.control import PhysicsError
 import numpy as np
 
-from symrl import atomic_file, checkpoint, registry, rundir
+from symrl import atomic_file, checkpoint, eta, registry, rundir
 from symrl.api import Agent, Spaces
 from symrl.buffer import Episode, EpisodeBuffer
 from symrl.check import prove_symmetry
-from symrl.demo_cache import demos_for_run
+from symrl.demo_cache import demo_cache_complete, demos_for_run
 from symrl.errors import DataError, SymrlError
 from symrl.groups import load_group
 from symrl.reps import Layout
@@ -159,6 +159,25 @@ def make_actor(agent: Agent, state: Any, action_dim: int, next_key: Callable[[],
 
 
 @dataclass
+class UpdateTiming:
+    """The update's wall time per call, for the run's cost: the first stretch compiles, so the
+    rate is taken from the latest stretch once there are two."""
+
+    calls: int = 0
+    latest_s: float = 0.0
+    demos_recorded: bool = False
+    announced: bool = False
+
+    def timed(self, n: int, seconds: float) -> None:
+        self.calls += 1
+        self.latest_s = seconds / n
+
+    @property
+    def update_s(self) -> float | None:
+        return self.latest_s if self.calls >= 2 else None
+
+
+@dataclass
 class Counters:
     env_steps: int = 0
     updates: int = 0
@@ -198,6 +217,9 @@ class Runner:
         self.buffer = EpisodeBuffer(spec.train.buffer_episodes, self.max_len,
                                     self.spaces.obs_dim, self.spaces.action_dim)
         self.np_rng = np.random.default_rng(seed)
+        self._timing = UpdateTiming()
+        self._phase1_total = 0
+        self._phase2_mark: tuple[float, int] | None = None   # (wall s, env steps) as phase 2 began
         self.key = jax.random.PRNGKey(seed)
         self.counters = Counters()
         self.state: Any = None
@@ -228,6 +250,7 @@ class Runner:
     def update(self, n: int, part: str = "updates") -> None:
         """n updates.  The metrics are read inside the stopwatch: jax dispatches updates
         asynchronously, and reading them is where the wait for the last ones happens."""
+        started = time.perf_counter()
         with self.watch(part):
             for _ in range(n):
                 batch = self.buffer.sample(self.np_rng, self.batch_size, self.seq_len)
@@ -235,6 +258,49 @@ class Runner:
                 self.counters.updates += 1
             if n:
                 self.last_metrics = {k: float(v) for k, v in metrics.items()}
+        if n:
+            self._timing.timed(n, time.perf_counter() - started)
+
+    # ------------------------------------------------------------------ what it will cost
+    def _work_left(self) -> eta.Work:
+        c, train = self.counters, self.spec.train
+        return eta.Work(phase1_updates=max(0, self._phase1_total - c.phase1_updates),
+                        phase2_env_steps=max(0, train.env_steps - c.env_steps),
+                        updates_per_step=train.updates_per_step,
+                        evaluations=eta.evaluations_left(c.next_eval, train.env_steps,
+                                                         train.eval_every),
+                        eval_episodes=self.spec.eval.episodes, max_episode_steps=self.max_len)
+
+    def _rates(self) -> eta.Rates | None:
+        """The update's rate once two stretches of updates are timed (the first compiles), and
+        the env step's from the demonstrations recorded in this process (0 when they came from
+        the cache: env steps are a few per cent of a run)."""
+        if self._timing.update_s is None:
+            return None
+        demo_steps = int(self.buffer.lengths[: len(self.buffer)][self.buffer.expert[: len(self.buffer)]].sum())
+        demo_s = self.counters.time_split.get("demos", 0.0) if self._timing.demos_recorded else 0.0
+        return eta.Rates(self._timing.update_s, demo_s / demo_steps if demo_steps else 0.0)
+
+    def eta_s(self) -> float | None:
+        """Seconds to the end of the run: phase 2's own pace once it has one, else the rates."""
+        c = self.counters
+        if self._phase2_mark is not None and c.env_steps > self._phase2_mark[1]:
+            wall0, steps0 = self._phase2_mark
+            per_step = (c.wall_time_s - wall0) / (c.env_steps - steps0)
+            return max(0, self.spec.train.env_steps - c.env_steps) * per_step
+        rates = self._rates()
+        return None if rates is None else sum(self._work_left().seconds(rates))
+
+    def _announce_cost(self, log: Any) -> None:
+        """Once, as soon as the rates are known: the estimated wall time of the whole run."""
+        rates = self._rates()
+        if rates is None or self._timing.announced:
+            return
+        self._timing.announced = True
+        phase1, phase2 = self._work_left().seconds(rates)
+        done = self.counters.wall_time_s
+        log.estimate(done + phase1 + phase2, phase1, phase2, untimed_steps=rates.step_s == 0.0,
+                     paper_on_cpu=self.spec.profile == "paper" and jax.default_backend() == "cpu")
 
     def demonstrations(self) -> list[Episode]:
         return demos_for_run(self.task, self.spec, self.observation, self.runs_root)
@@ -293,7 +359,7 @@ class Runner:
         c = self.counters
         if c.episodes == 0 and c.phase1_updates == 0 and len(self.buffer) == 0:
             self._fill_initial(log)
-        target = math.ceil(self._phase1_target())
+        target = self._phase1_total = math.ceil(self._phase1_target())
         while c.phase1_updates < target:   # stop at each checkpoint and at each tenth (its line)
             every = train.checkpoint_every
             next_save = min((c.phase1_updates // every + 1) * every, target)
@@ -302,7 +368,8 @@ class Runner:
             self.update(stop - c.phase1_updates, "phase1")
             c.phase1_updates = stop
             c.wall_time_s += time.perf_counter() - started
-            log.phase1(c.phase1_updates, target, self.last_metrics, c.wall_time_s)
+            self._announce_cost(log)
+            log.phase1(c.phase1_updates, target, self.last_metrics, c.wall_time_s, self.eta_s())
             if stop == next_save:
                 self.save()
 
@@ -314,6 +381,7 @@ class Runner:
         """Demonstrations when the spec asks for them; else a random-action warm-up."""
         train = self.spec.train
         if train.demos > 0:
+            self._timing.demos_recorded = not demo_cache_complete(self.spec, self.runs_root)
             with self.watch("demos"):
                 episodes = self.demonstrations()
             for episode in episodes:
@@ -345,6 +413,7 @@ class Runner:
     def _phase2(self, log: Any) -> None:
         train = self.spec.train
         c = self.counters
+        self._phase2_mark = (c.wall_time_s, c.env_steps)
         while c.env_steps < train.env_steps or c.next_eval <= c.env_steps:
             if c.next_eval <= c.env_steps:
                 self._evaluate(log)
@@ -355,7 +424,8 @@ class Runner:
             self._record(result)
             self.update(math.ceil(result.length * train.updates_per_step))
             c.wall_time_s += time.perf_counter() - started
-            log.episode(c, result, self.last_metrics)
+            self._announce_cost(log)
+            log.episode(c, result, self.last_metrics, self.eta_s())
             if c.env_steps >= c.next_checkpoint and c.next_eval > c.env_steps:
                 c.next_checkpoint = c.env_steps + train.checkpoint_every
                 self.save()
@@ -374,7 +444,7 @@ class Runner:
         c.history.append(row)
         self._schedule_next_eval(c.env_steps)
         rundir.write_metrics(self.run_dir, c.history)
-        log.evaluation(row)
+        log.evaluation(row, self.eta_s())
         c.next_checkpoint = c.env_steps + self.spec.train.checkpoint_every
         self.save()
 

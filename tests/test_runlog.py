@@ -24,9 +24,12 @@ agent: {name: sac_obs, params: {batch_size: 8, hidden: [16, 16]}}
 train: {env_steps: 60, demos: 4, eval_every: 30, checkpoint_every: 4}
 eval: {episodes: 1}
 """
+ETA = r", ETA \d+ (s|min|h \d\d min)"
 EVAL_LINE = re.compile(r"^eval @ \d+ env steps: success \d\.\d\d, length \d+\.\d, "
-                       r"return -?\d+\.\d\d, \d+ s$")
-PHASE1_LINE = re.compile(r"^phase 1: (\d+)/(\d+) updates \((\d+) %\), \d+ s$")
+                       rf"return -?\d+\.\d\d, \d+ s{ETA}$")
+PHASE1_LINE = re.compile(rf"^phase 1: (\d+)/(\d+) updates \((\d+) %\), \d+ s({ETA})?$")
+ESTIMATE_LINE = re.compile(r"^estimated wall time of the whole run on this machine: .+ \(phase 1 .+ "
+                           r"to go, phase 2 .+\)")
 
 
 @pytest.fixture
@@ -51,6 +54,8 @@ def test_a_piped_run_prints_a_line_per_evaluation_and_per_phase1_tenth(tmp_path,
     tenths = [PHASE1_LINE.match(line) for line in lines if PHASE1_LINE.match(line)]
     assert [int(m[3]) for m in tenths] == list(range(10, 101, 10))
     assert tenths[-1][1] == tenths[-1][2]
+    assert all(m[4] for m in tenths[1:])                 # an ETA once two stretches are timed
+    assert len([line for line in lines if ESTIMATE_LINE.match(line)]) == 1
     evals = [line for line in lines if line.startswith("eval @")]
     with open(tmp_path / "run" / "metrics.csv") as f:
         rows = list(csv.DictReader(f))
