@@ -19,7 +19,6 @@ import numpy as np
 
 from symrl.reps import Layout
 
-SQUASHES = ("tanh", "radial")
 _SMALL = 1e-4
 
 

@@ -107,12 +107,6 @@ def regular_representation(group: FiniteGroup) -> np.ndarray:
     return reg
 
 
-def transform(rho: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """Apply every ρ(g) to x (..., d): returns (|G|, ..., d).  Works for numpy and jax arrays."""
-    return (rho @ x.reshape(-1, x.shape[-1]).T).transpose(0, 2, 1).reshape(
-        (rho.shape[0],) + tuple(x.shape))
-
-
 def is_homomorphism(rho: np.ndarray, group: FiniteGroup, atol: float = 1e-12) -> bool:
     """ρ(g)ρ(h) = ρ(gh) for all pairs and ρ(e) = I."""
     prod = np.einsum("gij,hjk->ghik", rho, rho)

@@ -5,7 +5,7 @@ import pytest
 
 from symrl.errors import SpecError
 from symrl.groups import load_group
-from symrl.reps import Field, Layout, is_homomorphism, regular_representation, representation, transform
+from symrl.reps import Field, Layout, is_homomorphism, regular_representation, representation
 
 PEG = Layout.of([("tip", "vector", 3), ("force", "vector", 3), ("torque", "pseudovector", 3)])
 ALL_KINDS = Layout.of([("s", "scalar", 2), ("p", "pseudoscalar", 1), ("v", "vector", 3),
@@ -55,15 +55,6 @@ def test_regular_representation_is_a_permutation_homomorphism():
     reg = regular_representation(group)
     assert is_homomorphism(reg, group)
     assert np.allclose(reg.sum(axis=1), 1) and np.allclose(reg.sum(axis=2), 1)
-
-
-def test_transform_applies_every_element():
-    group = load_group("R4")
-    rho = representation(PEG, group)
-    x = np.random.default_rng(0).normal(size=(5, 7, 9))
-    out = transform(rho, x)
-    assert out.shape == (4, 5, 7, 9)
-    np.testing.assert_allclose(out[2, 3, 4], rho[2] @ x[3, 4])
 
 
 def test_bad_fields():

@@ -32,7 +32,8 @@ class ShapeConfig:
     """The peg's cross-section in the hole frame (metres).
 
     kind polygon: regular `sides`-gon of inradius `inradius`, a vertex at `rotation_deg`.
-    kind circle: regular `segments`-gon inscribed in the circle of `radius`, a vertex at 0°.
+    kind circle: regular `segments`-gon inscribed in the circle of `radius`, a vertex at 0° (24
+      segments have the exact symmetry D24, which contains D3, D4, D6 and D12).
     kind outline: the polygon `vertices` [[x, y], ...], star-shaped about the origin.
     kind symmetric: `vertices` are one piece of the outline; the outline is that piece's orbit
       under `group` (a group name or file, as in a spec's `group:`), ordered by angle.  Points

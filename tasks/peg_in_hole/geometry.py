@@ -83,14 +83,6 @@ def regular_polygon(sides: int, inradius: float | sp.Expr, rotation_deg: float =
                           circum * sp.sin(rot + 2 * sp.pi * k / sides)) for k in range(sides)))
 
 
-def circle(radius: float, segments: int) -> Outline:
-    """The simulated circle: a regular `segments`-gon inscribed in the circle, a vertex at 0°.
-
-    With segments = 24 it has the exact symmetry D24, which contains D3, D4, D6 and D12.
-    """
-    return regular_polygon(segments, exact(radius) * sp.cos(sp.pi / segments), 0)
-
-
 def exact_points(vertices: Sequence[Sequence[float | str]], where: str) -> list[ExactPoint]:
     for i, v in enumerate(vertices):
         if len(v) != 2:
