@@ -22,7 +22,6 @@ from typing import Any, Literal, Mapping
 
 import jax
 import jax.numpy as jnp
-import numpy as np
 import optax
 
 from symrl.api import Batch, Spaces
@@ -34,8 +33,10 @@ from symrl.errors import SpecError
 
 @dataclass(frozen=True)
 class SoftActorCriticConfig:
-    """The spec parameters every SAC-family agent shares, at the paper's values; each agent's
-    config adds its batch shape and networks."""
+    """The spec parameters every SAC-family agent shares, at the paper's values; the learner
+    reads them from here.  Each agent's config adds its batch shape and networks, and may turn
+    the symmetry below (properties: a plain SAC learns from the original histories) into
+    options of its own."""
 
     lr: float = field(default=3e-4, metadata={"gt": 0.0})
     alpha_lr: float = field(default=1e-3, metadata={"gt": 0.0})
@@ -44,8 +45,9 @@ class SoftActorCriticConfig:
     init_alpha: float = field(default=0.1, metadata={"gt": 0.0})
     hidden: tuple[int, ...] = (128, 128)
     squash: Literal["tanh", "radial"] = "radial"
-    # Not in the paper (docs/profiles.md): a behaviour-cloning pull towards the demonstrations,
-    # LayerNorm in the critic's hidden layers, TD targets clipped to the task's return bounds
+    # Not in the paper (docs/profiles.md): a behaviour-cloning pull of the actor towards the
+    # demonstrated actions, LayerNorm in the critic's hidden layers, TD targets clipped to the
+    # task's return bounds
     bc_weight: float = field(default=0.0, metadata={"min": 0.0})
     critic_layer_norm: bool = False
     td_clip: bool = False
@@ -54,46 +56,40 @@ class SoftActorCriticConfig:
         if not self.hidden or min(self.hidden) < 1:
             raise SpecError(f"params.hidden: expected positive layer sizes, got {self.hidden}")
 
-    def learner_settings(self, **symmetry: Any) -> "LearnerSettings":
-        """These numbers plus the agent's symmetry flags (augment, copies, aux weights)."""
-        return LearnerSettings(lr=self.lr, alpha_lr=self.alpha_lr, gamma=self.gamma, tau=self.tau,
-                               init_alpha=self.init_alpha, squash=self.squash,
-                               bc_weight=self.bc_weight, td_clip=self.td_clip, **symmetry)
+    @property
+    def augment(self) -> bool:
+        """TD and actor losses over all K copies, not over the original only."""
+        return False
 
+    @property
+    def critic_aux_weight(self) -> float:
+        return 0.0
 
-@dataclass(frozen=True)
-class LearnerSettings:
-    """The numbers of one SAC learner (from an agent config)."""
+    @property
+    def actor_aux_weight(self) -> float:
+        return 0.0
 
-    lr: float
-    alpha_lr: float
-    gamma: float
-    tau: float
-    init_alpha: float
-    squash: str
-    bc_weight: float = 0.0             # actor pulled towards demonstrated actions (0: the paper)
-    td_clip: bool = False              # TD targets clipped to the task's return bounds
-    augment: bool = False              # TD and actor losses over all K copies
-    copies: int = 1                    # K histories per sampled history (1 = no symmetry)
-    critic_aux_weight: float = 0.0
-    actor_aux_weight: float = 0.0
+    def copies(self, order: int) -> int:
+        """K histories per sampled history, on a group of `order` elements (1: the original)."""
+        return 1
 
 
 class SoftActorCritic:
     """The Agent protocol (symrl.api.Agent) over a `Networks` family."""
 
-    def __init__(self, nets: Networks, spaces: Spaces, settings: LearnerSettings):
-        self.nets, self.spaces, self.s = nets, spaces, settings
-        self.bijector = squash_bijector(settings.squash, spaces.action_layout, spaces.group.dim)
+    def __init__(self, nets: Networks, spaces: Spaces, config: SoftActorCriticConfig):
+        self.nets, self.spaces, self.config = nets, spaces, config
+        self.copies = config.copies(spaces.group.order)
+        self.bijector = squash_bijector(config.squash, spaces.action_layout, spaces.group.dim)
         self.rho_obs = jnp.asarray(spaces.rho_obs, jnp.float32)
         self.rho_act = jnp.asarray(spaces.rho_act, jnp.float32)
         self.target_entropy = -float(spaces.action_dim)
-        if settings.td_clip and spaces.return_bounds is None:
+        if config.td_clip and spaces.return_bounds is None:
             raise SpecError("params.td_clip: the task declares no return_bounds(gamma) to clip to")
-        self.td_range = spaces.return_bounds(settings.gamma) if settings.td_clip else None
-        self.actor_opt = optax.adam(settings.lr)
-        self.critic_opt = optax.adam(settings.lr)
-        self.alpha_opt = optax.adam(settings.alpha_lr)
+        self.td_range = spaces.return_bounds(config.gamma) if config.td_clip else None
+        self.actor_opt = optax.adam(config.lr)
+        self.critic_opt = optax.adam(config.lr)
+        self.alpha_opt = optax.adam(config.alpha_lr)
         self.act = jax.jit(self._act, static_argnames="deterministic")
         self.update = jax.jit(self._update)
 
@@ -104,7 +100,7 @@ class SoftActorCritic:
         act = jnp.zeros((1, 1, self.spaces.action_dim))
         actor = self.nets.init_actor(k_actor, obs, act)
         critic = self.nets.init_critic(k_critic, obs, act, act)
-        log_alpha = jnp.log(jnp.asarray(self.s.init_alpha, jnp.float32))
+        log_alpha = jnp.log(jnp.asarray(self.config.init_alpha, jnp.float32))
         return dict(actor=actor, critic=critic, target=critic,
                     actor_opt=self.actor_opt.init(actor), critic_opt=self.critic_opt.init(critic),
                     log_alpha=log_alpha, alpha_opt=self.alpha_opt.init(log_alpha),
@@ -125,20 +121,20 @@ class SoftActorCritic:
 
     # ------------------------------------------------------------------ update
     def _update(self, state: dict[str, Any], batch: Batch) -> tuple[dict[str, Any], Mapping]:
-        s, nets = self.s, self.nets
-        if s.bc_weight > 0 and batch.expert is None:
+        c, nets, copies = self.config, self.nets, self.copies
+        if c.bc_weight > 0 and batch.expert is None:
             raise ValueError("bc_weight > 0 needs batches that flag demonstration windows "
                              "(Batch.expert); this batch has none")
         rng, k_elements, k_policy = jax.random.split(state["rng"], 3)
         n_batch, n_steps = batch.mask.shape
-        if s.copies > 1:
-            elements = L.sample_elements(k_elements, self.rho_obs.shape[0], s.copies)
+        if copies > 1:
+            elements = L.sample_elements(k_elements, self.rho_obs.shape[0], copies)
             rho_act = self.rho_act[elements]
             batch = L.augment(batch, self.rho_obs[elements], rho_act)
         # TD and actor losses over every copy when augmenting, else over the original only
-        copy_weight = jnp.zeros((s.copies, 1, 1)).at[0].set(1.0) if not s.augment \
-            else jnp.ones((s.copies, 1, 1))
-        loss_mask = (copy_weight * batch.mask.reshape(s.copies, n_batch, n_steps)).reshape(
+        copy_weight = jnp.zeros((copies, 1, 1)).at[0].set(1.0) if not c.augment \
+            else jnp.ones((copies, 1, 1))
+        loss_mask = (copy_weight * batch.mask.reshape(copies, n_batch, n_steps)).reshape(
             batch.mask.shape)
         obs = batch.obs
         prev_action = jnp.concatenate([jnp.zeros_like(batch.actions[:, :1]), batch.actions], 1)
@@ -155,7 +151,7 @@ class SoftActorCritic:
             q1, q2 = nets.critic_q(critic, zc[:, :-1], obs[:, :-1], batch.actions)
             zt, _ = nets.critic_encode(target, obs, prev_action, None)
             next_q1, next_q2 = nets.critic_q(target, zt[:, 1:], obs[:, 1:], pi_action[:, 1:])
-            y = L.soft_td_target(batch.rewards, batch.discounts, s.gamma, next_q1, next_q2,
+            y = L.soft_td_target(batch.rewards, batch.discounts, c.gamma, next_q1, next_q2,
                                  log_prob[:, 1:], alpha)
             if self.td_range is not None:
                 y = jnp.clip(y, *self.td_range)
@@ -166,16 +162,16 @@ class SoftActorCritic:
                                      pi_action[:, :-1])
             pi = L.actor_loss(pq1, pq2, log_prob[:, :-1], alpha, loss_mask)
             bc = L.behaviour_cloning_loss(mode(mean[:, :-1], self.bijector), batch.actions,
-                                          loss_mask, batch.expert) if s.bc_weight > 0 else jnp.zeros(())
-            if s.copies > 1:
-                by_copy = lambda x: x.reshape((s.copies, n_batch) + x.shape[1:])
+                                          loss_mask, batch.expert) if c.bc_weight > 0 else jnp.zeros(())
+            if copies > 1:
+                by_copy = lambda x: x.reshape((copies, n_batch) + x.shape[1:])
                 orig_mask = by_copy(batch.mask)[0]
                 c_aux = L.critic_invariance_loss(by_copy(q1), by_copy(q2), orig_mask)
                 a_aux = L.actor_equivariance_loss(by_copy(mean[:, :-1]), rho_act, orig_mask)
             else:
                 c_aux = a_aux = jnp.zeros(())
-            total = (td + s.critic_aux_weight * c_aux + pi + s.actor_aux_weight * a_aux
-                     + s.bc_weight * bc)
+            total = (td + c.critic_aux_weight * c_aux + pi + c.actor_aux_weight * a_aux
+                     + c.bc_weight * bc)
             metrics = dict(critic_loss=td, actor_loss=pi, critic_aux_loss=c_aux,
                            actor_aux_loss=a_aux, bc_loss=bc, q_mean=L.masked_mean(q1, loss_mask),
                            entropy=-L.masked_mean(log_prob[:, :-1], loss_mask))
@@ -186,7 +182,7 @@ class SoftActorCritic:
         actor, actor_opt = _adam_step(self.actor_opt, grads[0], state["actor_opt"], state["actor"])
         critic, critic_opt = _adam_step(self.critic_opt, grads[1], state["critic_opt"],
                                         state["critic"])
-        target = optax.incremental_update(critic, target, s.tau)
+        target = optax.incremental_update(critic, target, c.tau)
         a_grad = jax.grad(L.alpha_loss)(state["log_alpha"], log_prob, self.target_entropy,
                                         loss_mask)
         log_alpha, alpha_opt = _adam_step(self.alpha_opt, a_grad, state["alpha_opt"],
@@ -200,8 +196,3 @@ class SoftActorCritic:
 def _adam_step(opt: optax.GradientTransformation, grads, opt_state, params):
     updates, opt_state = opt.update(grads, opt_state, params)
     return optax.apply_updates(params, updates), opt_state
-
-
-def copies_for(group_samples: int, order: int) -> int:
-    """K histories per sample: all |G| when group_samples is 0, else min(group_samples, |G|)."""
-    return order if group_samples == 0 else int(np.clip(group_samples, 1, order))

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from symrl.api import Spaces
-from symrl.agents.learner import SoftActorCritic, SoftActorCriticConfig, copies_for
+from symrl.agents.learner import SoftActorCritic, SoftActorCriticConfig
 from symrl.agents.networks import NetTypes, build_networks, plain_types
 from symrl.errors import SpecError
 from symrl.registry import register_agent
@@ -39,6 +39,12 @@ class RSACConfig(SoftActorCriticConfig):
     def uses_symmetry(self) -> bool:
         return self.augment or self.critic_aux_weight > 0 or self.actor_aux_weight > 0
 
+    def copies(self, order: int) -> int:
+        """All |G| when group_samples is 0, else min(group_samples, |G|); 1 without symmetry."""
+        if not self.uses_symmetry:
+            return 1
+        return order if self.group_samples == 0 else min(self.group_samples, order)
+
 
 @dataclass(frozen=True)
 class RSACAugConfig(RSACConfig):
@@ -61,10 +67,7 @@ def make_recurrent(config: RSACConfig, spaces: Spaces, types: NetTypes) -> SoftA
     nets = build_networks(types, config.hidden, dict(
         obs_embed=config.obs_embed, action_embed=config.action_embed, rnn=config.rnn,
         rnn_hidden=config.rnn_hidden), critic_layer_norm=config.critic_layer_norm)
-    copies = copies_for(config.group_samples, spaces.group.order) if config.uses_symmetry else 1
-    return SoftActorCritic(nets, spaces, config.learner_settings(
-        augment=config.augment, copies=copies,
-        critic_aux_weight=config.critic_aux_weight, actor_aux_weight=config.actor_aux_weight))
+    return SoftActorCritic(nets, spaces, config)
 
 
 def make_rsac(config: RSACConfig, spaces: Spaces) -> SoftActorCritic:

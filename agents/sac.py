@@ -22,7 +22,7 @@ class SACConfig(SoftActorCriticConfig):
 def make_sac(config: SACConfig, spaces: Spaces) -> SoftActorCritic:
     nets = build_networks(plain_types(spaces.obs_dim, spaces.action_dim), config.hidden, None,
                           critic_layer_norm=config.critic_layer_norm)
-    return SoftActorCritic(nets, spaces, config.learner_settings())
+    return SoftActorCritic(nets, spaces, config)
 
 
 register_agent("sac_state", SACConfig, make_sac,

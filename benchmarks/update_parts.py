@@ -45,7 +45,7 @@ def parts(name: str, profile: str, repeats: int) -> dict[str, float]:
     config = aus.profile_config(config_cls, profile)
     spaces = aus.peg_spaces()
     agent = factory(config, spaces)
-    nets, copies = agent.nets, agent.s.copies
+    nets, copies = agent.nets, agent.copies
     state = agent.init(jax.random.PRNGKey(0))
     batch = aus.random_batch(spaces, config.batch_size, config.seq_len)
     elements = L.sample_elements(jax.random.PRNGKey(1), agent.rho_obs.shape[0], copies)
