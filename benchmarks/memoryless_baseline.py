@@ -29,13 +29,12 @@ import yaml
 
 import report
 import variant_properties as props
+from memoryless_controller import VARIANTS, Controller
 
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import task as tsk
 
 SHAPES = ("square", "round", "hexagon", "triangle", "pentagon")
-VARIANTS = {"damped": {"dynamics": "damped"}, "authors": {"dynamics": "authors"},
-            "hidden": {"dynamics": "authors", "hidden_state": True}}
 # docs/reference-simulator.md §7: successes of 20 (seeds 1000-1019), tol 4 mm, descent -0.5.
 REFERENCE = {0.35: {"square": 20, "round": 19, "hexagon": 19, "triangle": 15, "pentagon": 19},
              0.7: {"square": 11, "round": 4, "hexagon": 2, "triangle": 2, "pentagon": 4}}
@@ -46,19 +45,6 @@ HEADER = ["# Is the task a true POMDP? A memoryless controller on each variant",
           "tip_xy / 1 cm, -1, 1), a_z = -0.5 once |tip_xy| < 4 mm. Ours: seeds 1000 on, scaled to "
           "20. docs/task-variants.md reads these numbers; symmetry_one_step_authors.md and "
           "symmetry_one_step_hidden.md have the one-step symmetry error of the two new variants.", ""]
-
-
-@dataclass(frozen=True)
-class Controller:
-    gain: float
-    tol_m: float = 0.004
-    descent: float = -0.5
-
-    def __call__(self, observation: np.ndarray) -> np.ndarray:
-        tip_xy = observation[:2] * tsk.POSITION_SCALE_M
-        a_xy = np.clip(-self.gain * tip_xy / tsk.ACTION_STEP_M, -1.0, 1.0)
-        a_z = self.descent if np.hypot(*tip_xy) < self.tol_m else 0.0
-        return np.array([*a_xy, a_z])
 
 
 @dataclass

@@ -10,6 +10,7 @@ import argparse
 
 import numpy as np
 
+from memoryless_controller import VARIANTS, Controller
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import task as tsk
 from symrl.tasks.peg_in_hole.probes import push_peg_end
@@ -68,8 +69,6 @@ def expert(config: PegInHoleConfig, n: int) -> tuple[int, list[int]]:
 
 
 def main() -> None:
-    from memoryless_baseline import VARIANTS, Controller
-
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--variant", choices=tuple(VARIANTS), default="authors")
     parser.add_argument("-n", type=int, default=20)
