@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
-from symrl.tasks.peg_in_hole import model as mdl, task as tsk
+from symrl.tasks.peg_in_hole import model as mdl, task as tsk, variants
 from symrl.tasks.peg_in_hole.probes import push_peg_end
 from symrl.testing import assert_task_symmetry
 
@@ -58,9 +58,9 @@ def test_the_authors_reset_lifts_the_arm_with_one_random_action():
         tips.append(tip)
         target = env.physics.data.ctrl[:3]
         moving.append(np.linalg.norm(target[:2] - tip[:2]))
-        lifted = target[2] - tsk.REST_HEIGHT_M
-        assert -1e-9 <= lifted <= tsk.RESET_STEPS * tsk.ACTION_STEP_M + 1e-9
-        assert np.hypot(*target[:2]) <= tsk.RESET_STEPS * tsk.ACTION_STEP_M + 1e-9
+        lifted = target[2] - variants.REST_HEIGHT_M
+        assert -1e-9 <= lifted <= variants.RESET_STEPS * tsk.ACTION_STEP_M + 1e-9
+        assert np.hypot(*target[:2]) <= variants.RESET_STEPS * tsk.ACTION_STEP_M + 1e-9
         assert np.allclose(ts.observation[3:], 0.0, atol=0.02)   # in free air
     angles = np.arctan2(np.array(tips)[:, 1], np.array(tips)[:, 0])
     assert np.ptp(angles) > np.pi          # every direction: the lift is rotation invariant
@@ -87,7 +87,7 @@ def test_the_peg_end_hangs_off_the_arm_tip_in_a_random_direction():
         seen_tip = ts.observation[:2] * tsk.POSITION_SCALE_M
         tip_to_hole = env.physics.site_pos("arm_tip")[:2] - env.physics.hole_pos()[:2]
         offset = tip_to_hole - seen_tip
-        assert abs(np.linalg.norm(offset) - tsk.TOOL_OFFSET_M) < 1e-9
+        assert abs(np.linalg.norm(offset) - variants.TOOL_OFFSET_M) < 1e-9
         directions.append(np.arctan2(offset[1], offset[0]))
     assert np.ptp(directions) > np.pi
     damped = _task(dynamics="damped").make_env(1)
@@ -152,12 +152,13 @@ def test_the_authors_arm_pushes_at_most_its_force_limit():
     for _ in range(30):   # drive the target 30 cm into the plate
         env.step(np.array([0.0, 0.0, -1.0]))
         forces.append(np.linalg.norm(env.physics.wrench_hole()[0]))
-    assert env.physics.data.actuator_force[2] == pytest.approx(-mdl.AUTHORS_ARM_FORCE_LIMIT_N)
-    assert np.mean(forces[-10:]) < 1.5 * mdl.AUTHORS_ARM_FORCE_LIMIT_N
+    assert env.physics.data.actuator_force[2] == pytest.approx(-variants.AUTHORS_ARM_FORCE_LIMIT_N)
+    assert np.mean(forces[-10:]) < 1.5 * variants.AUTHORS_ARM_FORCE_LIMIT_N
 
 
 def test_the_step_cap_is_the_authors_ball_or_the_planar_disk():
-    assert tsk.STEP_CAP == {"authors": "ball", "damped": "disk"}
+    assert {name: v.step_cap for name, v in variants.VARIANTS.items()} == {"authors": "ball",
+                                                                        "damped": "disk"}
     np.testing.assert_allclose(tsk.effective_action([1, 1, -2], "disk"), [2 ** -0.5, 2 ** -0.5, -1])
     np.testing.assert_allclose(tsk.effective_action([1, 1, -2], "ball"), [3 ** -0.5, 3 ** -0.5, -3 ** -0.5])
     np.testing.assert_allclose(tsk.effective_action([0.3, -0.4, 0.5], "ball"), [0.3, -0.4, 0.5])
@@ -172,7 +173,7 @@ def test_the_hidden_state_variant_moves_the_hole_and_only_the_expert_knows():
         ts = env.reset()
         hole = env.physics.hole_pos()
         errors.append(np.linalg.norm(hole[:2]))
-        assert np.linalg.norm(hole[:2]) <= config.hole_error_m + tsk.TOOL_OFFSET_M + 1e-9
+        assert np.linalg.norm(hole[:2]) <= config.hole_error_m + variants.TOOL_OFFSET_M + 1e-9
         np.testing.assert_allclose(ts.observation[:3] * tsk.POSITION_SCALE_M,
                                    env.physics.site_pos("arm_tip"))   # the believed frame
         state = env.state_observation()[:3] * tsk.POSITION_SCALE_M

@@ -10,7 +10,7 @@ import pytest
 from symrl import registry
 from symrl.errors import SpecError
 from symrl.tasks.peg_in_hole import PegInHoleConfig, ShapeConfig, make_task
-from symrl.tasks.peg_in_hole import geometry, task as tsk
+from symrl.tasks.peg_in_hole import geometry, task as tsk, variants
 
 SHAPES = ("triangle", "square", "pentagon", "hexagon", "round")
 
@@ -62,8 +62,8 @@ def test_randomised_start_in_bounds():
         ts = env.reset()
         tip = ts.observation[:3] * tsk.POSITION_SCALE_M
         starts.append(tip)
-        assert np.hypot(tip[0], tip[1]) <= tsk.START_RADIUS_M + 1e-9
-        assert tsk.START_LIFT_M[0] - 1e-3 <= tip[2] <= tsk.START_LIFT_M[1] + 1e-3
+        assert np.hypot(tip[0], tip[1]) <= variants.START_RADIUS_M + 1e-9
+        assert variants.START_LIFT_M[0] - 1e-3 <= tip[2] <= variants.START_LIFT_M[1] + 1e-3
         assert np.allclose(ts.observation[3:], 0.0, atol=1e-3)   # at rest, sensor tared
     angles = np.arctan2(np.array(starts)[:, 1], np.array(starts)[:, 0])
     assert np.ptp(angles) > np.pi   # all directions, not one quadrant

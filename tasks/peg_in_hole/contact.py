@@ -13,6 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+from symrl.tasks.peg_in_hole.variants import AUTHORS_ARM_FORCE_LIMIT_N
+
 ContactName = Literal["solid", "pass_through"]
 
 # The reference's hole plates (docs/reference-simulator.md §3): condim 6 (torsional and rolling
@@ -41,7 +43,7 @@ class ContactModel:
 # e-Series limits its tool force to 150 N by default; `authors` always had that limit, `damped`
 # (an unbounded servo whose target winds up against the plate) gets it with the solid cell.
 BEND_LIMIT_DEG = 85.0
-ARM_FORCE_LIMIT_N = 150.0
+ARM_FORCE_LIMIT_N = AUTHORS_ARM_FORCE_LIMIT_N
 
 CONTACT_MODELS: dict[str, ContactModel] = {
     "solid": ContactModel(arm_collides=True, bend_limit_deg=BEND_LIMIT_DEG, compression_stop=True,

@@ -26,15 +26,12 @@ from symrl.errors import GroupError, SpecError
 from symrl.groups import FiniteGroup, load_group
 from symrl.tasks.peg_in_hole import contact, geometry
 from symrl.tasks.peg_in_hole.config import PegInHoleConfig
+from symrl.tasks.peg_in_hole.variants import FLANGE_MASS_KG, VARIANTS, Variant
 
 TIMESTEP_S = 0.002
-FLANGE_MASS_KG = 10.0                # effective arm inertia seen by the Cartesian servo
-SERVO_KP_N_PER_M = 6250.0            # ω_n = 25 rad/s: the flange lags its target by ~1 control step
-SERVO_KV_NS_PER_M = 500.0            # critically damped
 WRIST_K_N_PER_M = 4000.0             # reference: five 800 N/m springs
 WRIST_C_NS_PER_M = 62.5              # reference: five 12.5 N·s/m dampers
 WRIST_BEND_C_NMS_PER_RAD = 0.01      # reference: 2·c·r²
-WRIST_PRELOAD_N = 5.8               # reference: the adapter pressed onto the flange
 WRIST_MASS_KG = 0.01                 # the adapter
 FT_MASS_KG = 1e-6                    # dummy F/T body
 PEG_MASS_KG = 0.1
@@ -47,18 +44,6 @@ FRICTION = (1.0, 0.005, 0.0001)
 FLANGE_JOINTS = ("flange_x", "flange_y", "flange_z")
 WRIST_SLIDES = ("wrist_x", "wrist_y", "wrist_z")
 WRIST_BALL = "wrist_ball"
-# The authors' arm: the tip's response to a step of its Cartesian target, measured on their
-# simulator (docs/task-variants.md), is second order; fitted ω_n 14.8 rad/s, ζ 0.54 along x and
-# 9.7 rad/s, ζ 0.28 along y (overshoot 11 % and 37 %), 12.7 rad/s, ζ 0.44 along z.  The planar
-# servo takes the joint x/y fit, so the arm stays isotropic: about 43 % of a step arrives within
-# it, the tip overshoots by 26 % two steps later.  (ω_n, ζ) per axis; gains = M ω², 2 ζ ω M.
-AUTHORS_ARM_XY = (11.0, 0.39)
-AUTHORS_ARM_Z = (12.7, 0.44)
-# Their arm is torque-limited (±150 N·m at the shoulder, ±28 N·m at the wrist joints, whose lever
-# to the peg end is about 0.2 m), and a UR e-Series' default safety limit on the tool force is
-# 150 N: the flange servo pushes at most this hard along each axis, not the 1 kN that an
-# unbounded servo reached with its target driven into the plate.
-AUTHORS_ARM_FORCE_LIMIT_N = contact.ARM_FORCE_LIMIT_N
 WRIST_EXTENSION_M = 0.05             # how far the wrist's springs may stretch along z
 
 
@@ -119,10 +104,11 @@ def build_mjcf(config: PegInHoleConfig, geo: Geometry,
     """The whole scene as an mjcf RootElement (names are unprefixed).  `cell` overrides the
     config's contact model (benchmarks/solid_world.py measures its fields one at a time)."""
     cell = cell or contact.CONTACT_MODELS[config.contact]
+    variant = VARIANTS[config.dynamics]
     root = _scene(config, geo, cell)
     flange = _arm(root, config)
-    _wrist_and_peg(root, flange, config, geo, cell)
-    _actuators_and_sensors(root, config, cell)
+    _wrist_and_peg(root, flange, config, geo, cell, variant)
+    _actuators_and_sensors(root, cell, variant)
     return root
 
 
@@ -180,7 +166,7 @@ def _arm(root: mjcf.RootElement, config: PegInHoleConfig) -> mjcf.Element:
 
 
 def _wrist_and_peg(root: mjcf.RootElement, flange: mjcf.Element, config: PegInHoleConfig,
-                   geo: Geometry, cell: contact.ContactModel) -> None:
+                   geo: Geometry, cell: contact.ContactModel, variant: Variant) -> None:
     """The soft wrist (three sprung slides and a sprung ball joint), the F/T body, the peg."""
     solid = {} if cell.arm_collides else {"contype": 0, "conaffinity": 0}
     flange.add("geom", name="flange", type="cylinder", size=(0.03, 0.008),
@@ -190,13 +176,13 @@ def _wrist_and_peg(root: mjcf.RootElement, flange: mjcf.Element, config: PegInHo
     for name, axis in zip(WRIST_SLIDES, np.eye(3)):
         wrist.add("joint", name=name, type="slide", axis=axis, stiffness=WRIST_K_N_PER_M,
                   damping=WRIST_C_NS_PER_M)
-    if config.dynamics == "authors" or cell.compression_stop:
-        # The adapter rests on the flange (docs/reference-simulator.md §5): the wrist cannot compress,
-        # and extends only once a pull exceeds the preload, which the `authors` arm has.
+    if variant.wrist_preload_n is not None or cell.compression_stop:
+        # The adapter rests on the flange (docs/reference-simulator.md §5): the wrist cannot
+        # compress, and extends only once a pull exceeds the preload, where the variant has one.
         wrist_z = wrist.find("joint", "wrist_z")
         wrist_z.range, wrist_z.limited = (-WRIST_EXTENSION_M, 0.0), True
-        if config.dynamics == "authors":
-            wrist_z.springref = WRIST_PRELOAD_N / WRIST_K_N_PER_M
+        if variant.wrist_preload_n is not None:
+            wrist_z.springref = variant.wrist_preload_n / WRIST_K_N_PER_M
         if cell.compression_stop:
             # The stop is the adapter's contact with the arm, as stiff as the cell's contacts:
             # MuJoCo's default limit (solref 0.02 s) let 150 N push the adapter 16-27 mm into
@@ -237,24 +223,14 @@ def _wrist_and_peg(root: mjcf.RootElement, flange: mjcf.Element, config: PegInHo
     peg.add("site", name="peg_end", pos=(0, 0, -length), size=(0.002,), rgba=(1, 0, 0, 1))
 
 
-def _actuators_and_sensors(root: mjcf.RootElement, config: PegInHoleConfig,
-                           cell: contact.ContactModel) -> None:
-    limit_n = cell.arm_force_limit_n or (AUTHORS_ARM_FORCE_LIMIT_N if config.dynamics == "authors"
-                                         else None)
+def _actuators_and_sensors(root: mjcf.RootElement, cell: contact.ContactModel,
+                           variant: Variant) -> None:
+    limit_n = cell.arm_force_limit_n or variant.force_limit_n
     limit = {"forcerange": (-limit_n, limit_n)} if limit_n else {}
-    for name, (kp, kv) in zip(FLANGE_JOINTS, servo_gains(config.dynamics)):
+    for name, (kp, kv) in zip(FLANGE_JOINTS, variant.servo):
         root.actuator.add("position", name=name, joint=name, kp=kp, kv=kv, **limit)
     root.sensor.add("force", name="ft_force", site="ft")
     root.sensor.add("torque", name="ft_torque", site="ft")
-
-
-def servo_gains(dynamics: str) -> list[tuple[float, float]]:
-    """(kp, kv) of the flange's x, y and z servos for the configured arm."""
-    if dynamics == "damped":
-        return [(SERVO_KP_N_PER_M, SERVO_KV_NS_PER_M)] * 3
-    gains = [(FLANGE_MASS_KG * w * w, 2.0 * zeta * w * FLANGE_MASS_KG) for w, zeta in
-             (AUTHORS_ARM_XY, AUTHORS_ARM_Z)]
-    return [gains[0], gains[0], gains[1]]
 
 
 def add_flange_ft_sensor(root: mjcf.RootElement, filter_state_size: int) -> None:

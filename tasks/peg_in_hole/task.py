@@ -41,6 +41,7 @@ from dm_env import specs
 
 from symrl.tasks.peg_in_hole import model as mdl, solidity
 from symrl.tasks.peg_in_hole.config import PegInHoleConfig
+from symrl.tasks.peg_in_hole.variants import VARIANTS
 
 CONTROL_TIMESTEP_S = 0.1
 POSITION_SCALE_M = 0.15
@@ -48,12 +49,7 @@ FORCE_SCALE_N = 50.0
 TORQUE_SCALE_NM = 5.0
 ACTION_STEP_M = 0.01
 WORKSPACE_RADIUS_M = 0.15
-START_RADIUS_M = 0.05
-START_LIFT_M = (0.05, 0.12)
-REST_HEIGHT_M = 0.03          # the authors' arm at rest: peg end 28.5-34.5 mm above the plate
-TOOL_OFFSET_M = 0.0017       # the authors' peg end hangs this far off the arm tip, at rest
 SETTLE_STEPS = 100            # physics steps (0.2 s) for the preloaded wrist to settle at a reset
-RESET_STEPS = 5               # the authors' reset: this many steps of one random action
 OBS_DIM = 9
 STATE_DIM = 9
 ACTION_DIM = 3
@@ -96,6 +92,7 @@ class PegInHole(base.Task):
                  observation: str, random: int | np.random.RandomState | None = None) -> None:
         super().__init__(random=random)
         self._config = config
+        self._variant = VARIANTS[config.dynamics]
         self._hole_inradius = hole_inradius_m
         self.hole_circumradius = hole_circumradius_m
         self._observation = observation
@@ -103,30 +100,29 @@ class PegInHole(base.Task):
 
     # --- dm_control hooks -------------------------------------------------------------------
     def initialize_episode(self, physics: Physics) -> None:
-        """The start of the configured dynamics (module docstring); rotation invariant."""
-        config = self._config
-        # `damped` draws no hole error unless it is used, so its episodes start where they did
-        # before the variants existed; `authors` always draws it (its committed runs did).
+        """The start of the configured variant (module docstring); rotation invariant.  The
+        draws come in a fixed order, each only where the variant has it, so that committed
+        runs replay."""
+        config, variant = self._config, self._variant
         radius = config.hole_error_m if config.hidden_state else 0.0
-        draws_error = config.hidden_state or config.dynamics == "authors"
+        draws_error = config.hidden_state or variant.always_draws_hole_error
         hole_xy = random_in_disk(self.random, radius) if draws_error else np.zeros(2)
-        if config.dynamics == "authors":
-            hole_xy = hole_xy + random_on_circle(self.random, TOOL_OFFSET_M)
-            start = np.array([0.0, 0.0, REST_HEIGHT_M])
-        else:
-            start = random_start(self.random, START_RADIUS_M, START_LIFT_M)
+        if variant.tool_offset_m:
+            hole_xy = hole_xy + random_on_circle(self.random, variant.tool_offset_m)
+        start = (np.array([0.0, 0.0, variant.start_height_m[0]]) if variant.fixed_start
+                 else random_start(self.random, variant.start_radius_m, variant.start_height_m))
         place_arm(physics, start)
         physics.named.data.mocap_pos["hole"][:2] = hole_xy
-        if config.dynamics == "authors":
+        if variant.lift_steps:
             lift = random_lift(self.random)
-            for _ in range(RESET_STEPS):
+            for _ in range(variant.lift_steps):
                 self.before_step(lift, physics)
                 physics.step(config.n_substeps)
         physics.forward()
         self.last_observation = self.get_observation(physics)
 
     def before_step(self, action: np.ndarray, physics: Physics) -> None:
-        step = ACTION_STEP_M * effective_action(action, STEP_CAP[self._config.dynamics])
+        step = ACTION_STEP_M * effective_action(action, self._variant.step_cap)
         physics.data.ctrl[:] = physics.data.ctrl + step
 
     def after_step(self, physics: Physics) -> None:
@@ -225,9 +221,6 @@ def place_arm(physics: Physics, tip: np.ndarray) -> None:
 def in_hole(point: np.ndarray, depth_m: float, inradius_m: float) -> bool:
     """At least `depth_m` below the plate's top surface, within the hole's inscribed circle."""
     return bool(point[2] <= -depth_m and np.hypot(point[0], point[1]) <= inradius_m)
-
-
-STEP_CAP = {"authors": "ball", "damped": "disk"}   # the authors' IK clips the whole step
 
 
 def effective_action(action: np.ndarray, cap: str) -> np.ndarray:
