@@ -15,12 +15,13 @@ import pytest
 
 from symrl.tasks.peg_in_hole import PARTS, PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import probes, solidity
+from symrl.tasks.peg_in_hole.variants import VARIANTS
 
 GRID = probes.push_grid(directions=8, offsets_m=(0.01, 0.025, 0.04))
 RANDOM_EPISODES = 10
 
 
-@pytest.mark.parametrize("part,dynamics", list(itertools.product(PARTS, ("authors", "damped"))))
+@pytest.mark.parametrize("part,dynamics", list(itertools.product(PARTS, VARIANTS)))
 def test_no_push_or_random_episode_leaves_a_solid_world(part, dynamics):
     env = make_task(PegInHoleConfig(part=part, dynamics=dynamics)).make_env(0)
     pushes = {tuple(np.round(xy, 3)): probes.blind_push(env, xy) for xy in GRID}
