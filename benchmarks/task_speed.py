@@ -22,7 +22,6 @@ from symrl.cores import pin_to_one_core
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import task as tsk
 from symrl.tasks.peg_in_hole.model import TIMESTEP_S
-from symrl.tasks.peg_in_hole.variants import VARIANTS
 
 PARTS = ("triangle", "square", "pentagon", "hexagon", "round")
 
@@ -61,7 +60,7 @@ def raw_rate(task, plans) -> float:
         env.reset()
         t0 = time.perf_counter()
         for a in actions:
-            d.ctrl[:] += tsk.ACTION_STEP_M * tsk.effective_action(a, VARIANTS[task.config.dynamics].step_cap)
+            d.ctrl[:] += tsk.ACTION_STEP_M * tsk.effective_action(a, task.config.variant.step_cap)
             mujoco.mj_step(m, d, n_sub)
         elapsed += time.perf_counter() - t0
         steps += len(actions)

@@ -14,6 +14,7 @@ import numpy as np
 
 from symrl.errors import SpecError
 from symrl.tasks.peg_in_hole.contact import ContactName
+from symrl.tasks.peg_in_hole.variants import VARIANTS, Variant
 from symrl.tasks.peg_in_hole.safety import SafetyLimits
 
 PartName = Literal["triangle", "square", "pentagon", "hexagon", "round", "custom"]
@@ -151,6 +152,11 @@ class PegInHoleConfig:
     @property
     def shape_config(self) -> ShapeConfig:
         return self.shape if self.shape is not None else PARTS[self.part]
+
+    @property
+    def variant(self) -> Variant:
+        """The dynamics variant's record (variants.py): the one place its name is read."""
+        return VARIANTS[self.dynamics]
 
 
 @dataclass(frozen=True)

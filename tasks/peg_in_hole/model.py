@@ -26,7 +26,7 @@ from symrl.errors import GroupError, SpecError
 from symrl.groups import FiniteGroup, load_group
 from symrl.tasks.peg_in_hole import contact, geometry
 from symrl.tasks.peg_in_hole.config import PegInHoleConfig
-from symrl.tasks.peg_in_hole.variants import FLANGE_MASS_KG, VARIANTS, Variant
+from symrl.tasks.peg_in_hole.variants import FLANGE_MASS_KG, Variant
 
 TIMESTEP_S = 0.002
 WRIST_K_N_PER_M = 4000.0             # reference: five 800 N/m springs
@@ -104,7 +104,7 @@ def build_mjcf(config: PegInHoleConfig, geo: Geometry,
     """The whole scene as an mjcf RootElement (names are unprefixed).  `cell` overrides the
     config's contact model (benchmarks/solid_world.py measures its fields one at a time)."""
     cell = cell or contact.CONTACT_MODELS[config.contact]
-    variant = VARIANTS[config.dynamics]
+    variant = config.variant
     root = _scene(config, geo, cell)
     flange = _arm(root, config)
     _wrist_and_peg(root, flange, config, geo, cell, variant)

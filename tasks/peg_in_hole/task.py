@@ -41,7 +41,6 @@ from dm_env import specs
 
 from symrl.tasks.peg_in_hole import model as mdl, solidity
 from symrl.tasks.peg_in_hole.config import PegInHoleConfig
-from symrl.tasks.peg_in_hole.variants import VARIANTS
 
 CONTROL_TIMESTEP_S = 0.1
 POSITION_SCALE_M = 0.15
@@ -92,7 +91,7 @@ class PegInHole(base.Task):
                  observation: str, random: int | np.random.RandomState | None = None) -> None:
         super().__init__(random=random)
         self._config = config
-        self._variant = VARIANTS[config.dynamics]
+        self._variant = config.variant
         self._hole_inradius = hole_inradius_m
         self.hole_circumradius = hole_circumradius_m
         self._observation = observation
