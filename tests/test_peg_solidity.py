@@ -13,7 +13,7 @@ import itertools
 import numpy as np
 import pytest
 
-from symrl.tasks.peg_in_hole import PARTS, PegInHoleConfig, make_task
+from symrl.tasks.peg_in_hole import PARTS, PegInHoleConfig, PegInHoleHardwareConfig, make_task
 from symrl.tasks.peg_in_hole import probes, solidity
 from symrl.tasks.peg_in_hole.variants import VARIANTS
 
@@ -29,6 +29,24 @@ def test_no_push_or_random_episode_leaves_a_solid_world(part, dynamics):
     rng = np.random.default_rng(0)
     assert [why for _ in range(RANDOM_EPISODES) if (why := probes.random_episode(env, rng))] == []
     assert env.impossible_episodes == 0
+
+
+@pytest.mark.parametrize("part", list(PARTS))
+def test_the_hardware_profile_in_simulation_stays_in_a_solid_world(part):
+    env = make_task(PegInHoleHardwareConfig(part=part)).make_env(0)
+    rng = np.random.default_rng(0)
+    assert [why for _ in range(RANDOM_EPISODES) if (why := probes.random_episode(env, rng))] == []
+    down = [why for _ in range(RANDOM_EPISODES) if (why := _hardware_push(env))]
+    assert down == [] and env.impossible_episodes == 0
+
+
+def _hardware_push(env):
+    """The protocol's full downward step (2.5 mm) for a whole episode, from its random start
+    just above the plate, up to 5 cm off the axis."""
+    timestep = env.reset()
+    while not timestep.last():
+        timestep = env.step(np.array([0.0, 0.0, -1.0]))
+    return env.impossible
 
 
 def test_the_pass_through_model_fails_the_grid_and_the_guard_counts_it():

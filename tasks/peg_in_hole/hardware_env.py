@@ -5,7 +5,9 @@ steps.  Reward and termination (PegInHoleHardwareConfig says why each) use only 
 measures: the tip position and the filtered, tared F/T wrench.  Every quantity they use is
 invariant under planar orthogonal maps (a distance from the hole axis or centre, a depth, a
 force norm), so the task stays symmetric.  A SafetyFault from the backend ends the episode like
-leaving the allowed distance; a diverging simulation ends it as in the default task.
+leaving the allowed distance; a diverging simulation ends it as in the default task.  On a
+simulated backend every step is checked as in the default task (solidity.py): `impossible` and
+`impossible_episodes` say whether the physics reached a state that a solid cell could not.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import numpy as np
 from dm_control.rl import control
 from dm_env import specs
 
-from symrl.tasks.peg_in_hole import task as tsk
+from symrl.tasks.peg_in_hole import solidity, task as tsk
 from symrl.tasks.peg_in_hole.backend import RobotBackend
 from symrl.tasks.peg_in_hole.config import PegInHoleHardwareConfig
 from symrl.tasks.peg_in_hole.safety import SafetyFault
@@ -29,11 +31,15 @@ class HardwareEnv(dm_env.Environment):
     """One seeded episode stream on a backend; `safety_stops` counts the episodes a fault ended."""
 
     def __init__(self, backend: RobotBackend, config: PegInHoleHardwareConfig,
-                 hole_inradius_m: float, seed: int, observation: str = "pomdp") -> None:
+                 hole_inradius_m: float, hole_circumradius_m: float, seed: int,
+                 observation: str = "pomdp") -> None:
         self.backend = backend
         self.random = np.random.RandomState(seed)
         self._config = config
         self._hole_inradius = hole_inradius_m
+        self._hole_circumradius = hole_circumradius_m
+        self.impossible: str | None = None
+        self.impossible_episodes = 0
         self._observation = observation
         self._step_m = np.array([config.step_xy_m, config.step_xy_m, config.step_z_m])
         self._steps = 0
@@ -62,7 +68,7 @@ class HardwareEnv(dm_env.Environment):
     def reset(self) -> dm_env.TimeStep:
         config = self._config
         self.backend.reset(tsk.random_start(self.random, config.start_radius_m, config.start_height_m))
-        self._steps, self._needs_reset, self.diverged = 0, False, False
+        self._steps, self._needs_reset, self.diverged, self.impossible = 0, False, False, None
         return dm_env.restart(self._observe(*self._read()))
 
     def step(self, action: np.ndarray) -> dm_env.TimeStep:
@@ -84,6 +90,7 @@ class HardwareEnv(dm_env.Environment):
             self.divergences += 1
             return self._end(dm_env.TimeStep(dm_env.StepType.LAST, 0.0, 0.0,
                                              self.last_observation.copy()))
+        self._check_solid()
         tip, force, torque = self._read()
         observation = self._observe(tip, force, torque)
         pressing = float(np.linalg.norm(force)) > config.force_threshold_n
@@ -96,6 +103,16 @@ class HardwareEnv(dm_env.Environment):
         if self._steps >= config.max_episode_steps:
             return self._end(dm_env.truncation(reward, observation))
         return dm_env.transition(reward, observation)
+
+    def _check_solid(self) -> None:
+        """A robot's world is solid; a simulated one is checked, once an episode."""
+        physics = getattr(self.backend, "physics", None)
+        if physics is None or self.impossible is not None:
+            return
+        config = self._config
+        self.impossible = solidity.violation(physics, config.hole_depth_m, self._hole_circumradius,
+                                             config.plate_radius_m)
+        self.impossible_episodes += self.impossible is not None
 
     def _end(self, timestep: dm_env.TimeStep) -> dm_env.TimeStep:
         self._needs_reset = True

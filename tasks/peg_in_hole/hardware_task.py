@@ -46,7 +46,8 @@ class PegInHoleHardwareTask(PegInHoleTask):
             backend = MujocoBackend(tsk.make_physics(self.mjcf_model), config.safety,
                                     config.n_substeps, config.ft_cutoff_hz, config.ft_sensor,
                                     config.tare)
-        return HardwareEnv(backend, config, self.geometry.hole.inradius, seed, observation)
+        return HardwareEnv(backend, config, self.geometry.hole.inradius,
+                           self.geometry.hole.circumradius, seed, observation)
 
     def expert(self, seed: int) -> Callable[[dm_env.Environment], np.ndarray] | None:
         """The scripted expert under this profile's action steps; none on a robot (record
