@@ -32,7 +32,7 @@ BUDGET_FIELD = "train.env_steps"
 # because a row restored from a checkpoint comes back with its keys sorted.
 LEADING_COLUMNS = ("env_steps", "updates", "episodes", "success_rate", "mean_length", "mean_return",
                    "eval_diverged", "diverged_episodes", "eval_impossible", "impossible_episodes",
-                   "wall_time_s")
+                   "wall_time_s", "estimated_wall_time_s")
 _PACKAGES = ("symrl", "jax", "jaxlib", "dm-haiku", "optax", "distrax", "dm-control", "mujoco",
              "sympy", "numpy")
 

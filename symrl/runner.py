@@ -185,6 +185,7 @@ class Counters:
     phase1_updates: int = 0
     diverged: int = 0
     impossible: int = 0
+    estimated_wall_time_s: float = 0.0   # what the run said it would cost (eta.py), once
     wall_time_s: float = 0.0
     next_eval: int = 0
     next_checkpoint: int = 0
@@ -298,8 +299,8 @@ class Runner:
             return
         self._timing.announced = True
         phase1, phase2 = self._work_left().seconds(rates)
-        done = self.counters.wall_time_s
-        log.estimate(done + phase1 + phase2, phase1, phase2, untimed_steps=rates.step_s == 0.0,
+        total = self.counters.estimated_wall_time_s = self.counters.wall_time_s + phase1 + phase2
+        log.estimate(total, phase1, phase2, untimed_steps=rates.step_s == 0.0,
                      paper_on_cpu=self.spec.profile == "paper" and jax.default_backend() == "cpu")
 
     def demonstrations(self) -> list[Episode]:
@@ -436,7 +437,8 @@ class Runner:
         with self.watch("evaluation"):
             evaluated = self.evaluate()
         row = {"env_steps": c.env_steps, "updates": c.updates, "episodes": c.episodes,
-               **evaluated, "diverged_episodes": c.diverged, "impossible_episodes": c.impossible}
+               **evaluated, "diverged_episodes": c.diverged, "impossible_episodes": c.impossible,
+               "estimated_wall_time_s": round(c.estimated_wall_time_s, 1)}
         c.wall_time_s += time.perf_counter() - started
         row["wall_time_s"] = round(c.wall_time_s, 3)
         row.update({f"train/{k}": v for k, v in self.last_metrics.items()})

@@ -39,8 +39,10 @@ def test_a_run_says_once_what_it_will_cost_and_its_lines_carry_an_eta(tmp_path, 
         train: {env_steps: 300, demos: 0, warmup_steps: 60, eval_every: 100}
         eval: {episodes: 2}
     """))
-    Runner(load_spec(str(spec)), run_dir=tmp_path / "r").run()
+    history = Runner(load_spec(str(spec)), run_dir=tmp_path / "r").run()
     err = capsys.readouterr().err
     assert err.count("estimated wall time of the whole run on this machine:") == 1
     evals = [line for line in err.splitlines() if line.startswith("eval @")]
     assert len(evals) == 4 and all(", ETA " in line for line in evals[1:])
+    estimated = {row["estimated_wall_time_s"] for row in history[1:]}   # said once, then kept
+    assert len(estimated) == 1 and estimated.pop() > 0
