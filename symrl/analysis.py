@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from collections import defaultdict
 from pathlib import Path
 from typing import Any, NamedTuple, Sequence
@@ -130,6 +131,11 @@ def curves(runs: Sequence[Path], metric: str = "success_rate",
     return out
 
 
+def _seeds(n: int) -> str:
+    """How many runs a mean is over, as a legend or a cell says it: "1 seed", "3 seeds"."""
+    return f"{n} seed{'s' if n > 1 else ''}"
+
+
 def panels(data: dict[tuple[str, str], Curve], one_panel: bool = False
            ) -> dict[str, list[tuple[str, Curve]]]:
     """Panel title → its (line label, curve) pairs: a panel per spec with a line per agent, or,
@@ -139,7 +145,7 @@ def panels(data: dict[tuple[str, str], Curve], one_panel: bool = False
     for (spec, agent), curve in sorted(data.items()):
         n = curve[3]
         name = f"{spec}: {agent}" if one_panel else agent
-        out["" if one_panel else spec].append((f"{name} ({n} seed{'s' if n > 1 else ''})", curve))
+        out["" if one_panel else spec].append((f"{name} ({_seeds(n)})", curve))
     return dict(out)
 
 
@@ -190,6 +196,14 @@ class _TableEntry(NamedTuple):
     area: float           # success_area
 
 
+def converged(rows: Sequence[dict]) -> tuple[float, float]:
+    """A run's (episode length, success) over its last evaluations: what it converged to, the
+    paper's Table II measure, less noisy than the last evaluation alone."""
+    last = rows[-CONVERGED_EVALS:]
+    return (float(np.mean([r["mean_length"] for r in last])),
+            float(np.mean([r["success_rate"] for r in last])))
+
+
 def table(runs: Sequence[Path], budget: int | None = None, markdown: bool = False) -> list[str]:
     """The paper's Table II: converged episode length (mean of the last evaluations) vs demos,
     as aligned text or, with `markdown`, as a markdown table (for a README).
@@ -200,12 +214,9 @@ def table(runs: Sequence[Path], budget: int | None = None, markdown: bool = Fals
     grouped = defaultdict(list)
     read = read_runs(runs, budget)
     for run, (_, rows), label in zip(runs, read, _labels([record for record, _ in read])):
-        last = rows[-CONVERGED_EVALS:]
         demo_file = rundir.run_file(run, rundir.DEMO_STATS_FILE)
         demo = json.loads(demo_file.read_text()) if demo_file.exists() else None
-        grouped[label].append(_TableEntry(np.mean([r["mean_length"] for r in last]),
-                                          np.mean([r["success_rate"] for r in last]), demo,
-                                          success_area(rows)))
+        grouped[label].append(_TableEntry(*converged(rows), demo, success_area(rows)))
     w = max([14] + [len(agent) for _, agent in grouped])
     lines = ["| spec | agent | seeds | success | converged length | demo length | "
              "success over all evals |", "|---|---|---:|---:|---:|---:|---:|"] if markdown else [
@@ -228,34 +239,62 @@ def table(runs: Sequence[Path], budget: int | None = None, markdown: bool = Fals
     return lines
 
 
-def variant_table(runs: Sequence[Path], keys: Sequence[str], budget: int | None = None) -> list[str]:
+def variant_table(runs: Sequence[Path], keys: Sequence[str], budget: int | None = None,
+                  length: bool = False) -> list[str]:
     """One markdown row per agent, one column per combination of the dotted `keys`' values (a
-    task variant, say): what each variant changes, agent by agent.  A cell is the mean success
-    over all evaluations ± its std over seeds, the success at the end (mean over seeds) and the
-    number of seeds.  A cell pools its runs whatever else differs, so give it the runs of one
-    comparison (one part, one budget)."""
-    cells: dict[tuple[str, tuple], list[tuple[float, float]]] = defaultdict(list)
+    task variant, or the part): what each variant changes, agent by agent.  A cell is the mean
+    success over all evaluations ± its std over seeds, the success at the end (mean over seeds)
+    and the number of seeds; with `length`, the converged episode length ± its std over seeds
+    and the success over the same last evaluations (Table II, agent by part).  A cell pools its
+    runs whatever else differs, so give it the runs of one comparison (one budget)."""
+    cells: dict[tuple[str, tuple], list[list[dict]]] = defaultdict(list)
     for record, rows in read_runs(runs, budget):
         flat = _leaves(record["spec"])
         variant = tuple(str(flat.get(key, ABSENT)) for key in keys)
-        cells[record["spec"]["agent"]["name"], variant].append(
-            (success_area(rows), rows[-1]["success_rate"]))
+        cells[record["spec"]["agent"]["name"], variant].append(rows)
     agents = sorted({agent for agent, _ in cells})
     variants = sorted({variant for _, variant in cells})
     names = [", ".join(f"{key.rsplit('.', 1)[-1]}={value}" for key, value in zip(keys, variant))
              for variant in variants]
     lines = [f"| agent | {' | '.join(names)} |", "|---|" + "---|" * len(variants)]
+    cell = _length_cell if length else _success_cell
     for agent in agents:
-        row = []
-        for variant in variants:
-            found = cells.get((agent, variant))
-            if not found:
-                row.append(ABSENT)
-                continue
-            areas, ends = np.array(found).T
-            row.append(f"{np.mean(areas):.0%} ± {np.std(areas):.0%} (end {np.mean(ends):.0%}, "
-                       f"{len(found)} seed{'s' if len(found) > 1 else ''})")
+        row = [cell(cells[agent, variant]) if (agent, variant) in cells else ABSENT
+               for variant in variants]
         lines.append(f"| {agent} | {' | '.join(row)} |")
+    return lines
+
+
+def _success_cell(runs: Sequence[Sequence[dict]]) -> str:
+    """Success over all evaluations ± std over seeds, then the mean success at the end."""
+    areas = [success_area(rows) for rows in runs]
+    end = np.mean([rows[-1]["success_rate"] for rows in runs])
+    return f"{np.mean(areas):.0%} ± {np.std(areas):.0%} (end {end:.0%}, {_seeds(len(runs))})"
+
+
+def _length_cell(runs: Sequence[Sequence[dict]]) -> str:
+    """Converged length ± std over seeds, then the mean success over the same evaluations."""
+    lengths, successes = np.array([converged(rows) for rows in runs]).T
+    return (f"{np.mean(lengths):.1f} ± {np.std(lengths):.1f} (success {np.mean(successes):.0%}, "
+            f"{_seeds(len(runs))})")
+
+
+def evaluation_table(runs: Sequence[Path], budget: int | None = None) -> list[str]:
+    """One markdown row per run, one column per evaluation: its success rate, then the mean over
+    all evaluations.  It shows what a summary hides: when a run first learned, its best, whether
+    it held what it learned.  A run is named by its path below the runs' common folder; a column
+    by the fewest env steps at which a run made that evaluation (evaluations come at the first
+    episode end past each multiple of the interval)."""
+    read = read_runs(runs, budget)
+    common = Path(os.path.commonpath([run.parent for run in runs]))
+    evals = max(len(rows) for _, rows in read)
+    steps = [min(rows[i]["env_steps"] for _, rows in read if i < len(rows)) for i in range(evals)]
+    lines = [f"| run | {' | '.join(f'{n / 1000:.1f}k' for n in steps)} | mean over evaluations |",
+             "|---|" + "---:|" * (evals + 1)]
+    for run, (_, rows) in zip(runs, read):
+        cells = [f"{r['success_rate']:.0%}" for r in rows] + [ABSENT] * (evals - len(rows))
+        lines.append(f"| {run.relative_to(common)} | {' | '.join(cells)} | "
+                     f"{success_area(rows):.0%} |")
     return lines
 
 

@@ -149,10 +149,14 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 
 def cmd_table(args: argparse.Namespace) -> int:
-    from symrl.analysis import seed_table, table, variant_table
+    from symrl.analysis import evaluation_table, seed_table, table, variant_table
+    if args.length and not args.by:
+        raise SymrlError("--length: goes with --by (it changes what --by's cells show)")
     runs = _results(args.runs)
     if args.by:
-        lines = variant_table(runs, args.by, args.budget)
+        lines = variant_table(runs, args.by, args.budget, args.length)
+    elif args.evals:
+        lines = evaluation_table(runs, args.budget)
     else:
         lines = seed_table(runs, budget=args.budget) if args.seeds else table(runs, args.budget,
                                                                               args.markdown)
@@ -284,14 +288,19 @@ def build_parser() -> argparse.ArgumentParser:
     tb.add_argument("runs", nargs="+", help="run directories, exported runs or folders of either")
     tb.add_argument("--budget", type=int, metavar="ENV_STEPS", help=BUDGET_HELP)
     tb.add_argument("--markdown", action="store_true",
-                    help="the summary table as markdown, for a README (--seeds and --by always "
-                         "print markdown)")
+                    help="the summary table as markdown, for a README (--seeds, --evals and --by "
+                         "always print markdown)")
     mode = tb.add_mutually_exclusive_group()
     mode.add_argument("--seeds", action="store_true",
                       help="one markdown row per run instead: first ≥ 90 %% success, the end, wall time")
     mode.add_argument("--by", action="append", metavar="KEY",
                       help="one row per agent, one column per value of this dotted spec key "
                            "(repeatable), e.g. --by task.params.dynamics: what a variant changes")
+    mode.add_argument("--evals", action="store_true",
+                      help="one markdown row per run, one column per evaluation: its success")
+    tb.add_argument("--length", action="store_true",
+                    help="with --by: each cell the converged episode length and the success over "
+                         "the same last evaluations (Table II by part: --by task.params.part)")
     dc = sub.add_parser("docs", help="rewrite the marked tables of README.md and docs/ from their commands",
                         description="A marked table sits between <!-- table: COMMAND --> and "
                                     "<!-- /table -->, and is exactly what COMMAND (a symrl table "

@@ -1,0 +1,51 @@
+"""The views of `symrl table` that README tables are generated from: the evaluation grid
+(`--evals`) and Table II by part (`--by KEY --length`)."""
+
+from pathlib import Path
+
+from symrl import rundir
+from symrl.cli import main
+
+
+def exported(folder: Path, agent: str, seed: int, part: str, steps: list[int],
+             success: list[float], length: list[float]) -> None:
+    """A run as `symrl export` writes it: CSV and resolved spec, named by agent and seed."""
+    stem = folder / f"cpu_{agent}_seed{seed}"
+    folder.mkdir(parents=True, exist_ok=True)
+    rundir.run_file(stem, rundir.SPEC_FILE).write_text(
+        f"spec: {{task: {{params: {{part: {part}}}}}, agent: {{name: {agent}}}, "
+        f"train: {{seed: {seed}, env_steps: 200}}}}\nsource: specs/point.yaml\n")
+    rundir.write_metrics(folder, [{"env_steps": n, "success_rate": s, "mean_length": m}
+                                  for n, s, m in zip(steps, success, length)])
+    (folder / rundir.METRICS_FILE).rename(rundir.run_file(stem, rundir.METRICS_FILE))
+
+
+def test_the_evaluation_grid_has_a_column_per_evaluation_and_names_runs_below_their_folder(
+        tmp_path, capsys):
+    exported(tmp_path / "a", "rsac", 0, "square", [0, 104, 201], [0.0, 0.5, 1.0], [9.0] * 3)
+    exported(tmp_path / "b" / "ablation", "rsac", 1, "square", [0, 100], [0.2, 0.4], [9.0] * 2)
+    assert main(["table", "--evals", str(tmp_path / "a"), str(tmp_path / "b")]) == 0
+    assert capsys.readouterr().out.splitlines() == [
+        "| run | 0.0k | 0.1k | 0.2k | mean over evaluations |", "|---|---:|---:|---:|---:|",
+        "| a/cpu_rsac_seed0 | 0% | 50% | 100% | 50% |",
+        "| b/ablation/cpu_rsac_seed1 | 20% | 40% | – | 30% |"]
+
+
+def test_table_ii_by_part_gives_each_cell_the_converged_length_and_success(tmp_path, capsys):
+    for seed, lengths in ((0, [200.0, 20.0, 10.0, 12.0]), (1, [200.0, 30.0, 14.0, 16.0])):
+        exported(tmp_path, "rsac", seed, "square", [0, 100, 200, 300], [0.0, 1.0, 1.0, 0.5],
+                 lengths)
+    exported(tmp_path, "sac_obs", 0, "round", [0, 200], [0.0, 1.0], [200.0, 40.0])
+    assert main(["table", "--by", "task.params.part", "--length", str(tmp_path)]) == 0
+    # the last 3 evaluations: lengths (20 + 10 + 12) / 3 = 14 and (30 + 14 + 16) / 3 = 20
+    assert capsys.readouterr().out.splitlines() == [
+        "| agent | part=round | part=square |", "|---|---|---|",
+        "| rsac | – | 17.0 ± 3.0 (success 83%, 2 seeds) |",
+        "| sac_obs | 120.0 ± 0.0 (success 50%, 1 seed) | – |"]
+
+
+def test_length_without_by_is_a_one_line_error(tmp_path, capsys):
+    exported(tmp_path, "rsac", 0, "square", [0, 200], [0.0, 1.0], [9.0, 9.0])
+    assert main(["table", "--length", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "symrl: --length: goes with --by (it changes what --by's cells show)"
