@@ -98,7 +98,7 @@ class Rollout:
     length: int
     ret: float
     diverged: bool
-    impossible: bool = False   # the env says a state was out of its world's reach (env.impossible)
+    impossible: str | None = None   # what the env said was out of its world's reach, if anything
 
 
 def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], np.ndarray],
@@ -139,7 +139,7 @@ def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], 
     episode = Episode(np.stack(obs), np.stack(actions), np.asarray(rewards, np.float32),
                       np.asarray(discounts, np.float32)) if n else None
     return Rollout(episode, success, n, float(sum(rewards)), diverged,
-                   getattr(env, "impossible", None) is not None)
+                   getattr(env, "impossible", None))
 
 
 def make_actor(agent: Agent, state: Any, action_dim: int, next_key: Callable[[], Any],
@@ -245,7 +245,7 @@ class Runner:
                 "mean_length": float(np.mean([r.length for r in results])),
                 "mean_return": float(np.mean([r.ret for r in results])),
                 "eval_diverged": int(sum(r.diverged for r in results)),
-                "eval_impossible": int(sum(r.impossible for r in results))}
+                "eval_impossible": sum(r.impossible is not None for r in results)}
 
     # ------------------------------------------------------------------ learning
     def update(self, n: int, part: str = "updates") -> None:
@@ -407,7 +407,7 @@ class Runner:
         c.env_steps += result.length
         c.episodes += 1
         c.diverged += int(result.diverged)
-        c.impossible += int(result.impossible)
+        c.impossible += result.impossible is not None
         if result.episode is not None:
             self.buffer.add(result.episode)
 
@@ -423,6 +423,9 @@ class Runner:
             act, reset = self.policy(self.state, deterministic=train.explore_deterministic)
             result = rollout(self.env, act, reset, watch=self.watch)
             self._record(result)
+            if result.impossible:
+                log.note(f"episode {c.episodes} reached a state out of the physics' reach: "
+                         f"{result.impossible}")
             self.update(math.ceil(result.length * train.updates_per_step))
             c.wall_time_s += time.perf_counter() - started
             self._announce_cost(log)

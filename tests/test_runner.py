@@ -151,7 +151,9 @@ def test_episodes_in_impossible_states_are_counted_and_reported(tmp_path, capsys
     history = Runner(load_spec(spec_file(tmp_path, text)), run_dir=tmp_path / "r").run()
     assert history[-1]["impossible_episodes"] >= 3
     assert all(row["eval_impossible"] >= 1 for row in history)   # 3 eval episodes, every other
-    assert "episodes reached a state out of the physics' reach" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "episodes reached a state out of the physics' reach" in err
+    assert "reached a state out of the physics' reach: the point inside a wall" in err
     header = (tmp_path / "r" / rundir.METRICS_FILE).read_text().splitlines()[0].split(",")
     assert header.index("impossible_episodes") == header.index("diverged_episodes") + 2
 
