@@ -34,18 +34,6 @@ def cache_dir(spec: Spec, runs_root: Path) -> Path:
     return Path(runs_root) / "demos" / f"{spec.task.name}-{digest}"
 
 
-def demo_cache_complete(spec: Spec, runs_root: Path) -> bool:
-    """Whether `demos_for_run` will load every demonstration rather than record some."""
-    if spec.train.demo_dir:
-        return True
-    return len(list(cache_dir(spec, runs_root).glob("*.npz"))) >= _wanted(spec.train.demos)
-
-
-def _wanted(n: int) -> int:
-    """Demonstrations recorded for a run asking for n: spares for the expert's failures."""
-    return math.ceil(n * SPARE) + 2
-
-
 def demos_for_run(task: Any, spec: Spec, observation: str, runs_root: Path) -> list[Episode]:
     """`spec.train.demos` expert episodes, as buffer episodes of the agent's observation kind."""
     n = spec.train.demos
@@ -56,7 +44,7 @@ def demos_for_run(task: Any, spec: Spec, observation: str, runs_root: Path) -> l
         folder.mkdir(parents=True, exist_ok=True)
         with open(folder / ".lock", "w") as lock:
             fcntl.flock(lock, fcntl.LOCK_EX)
-            wanted = _wanted(n)
+            wanted = math.ceil(n * SPARE) + 2
             if len(list(folder.glob("*.npz"))) < wanted:
                 if task.expert(DEMO_SEED) is None:
                     raise DataError(f"{spec.source}: train.demos: task {spec.task.name!r} has no "

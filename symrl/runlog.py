@@ -65,7 +65,7 @@ class RunLogger:
     def estimate(self, total_s: float, phase1_s: float, phase2_s: float, untimed_steps: bool,
                  paper_on_cpu: bool) -> None:
         """The one line that says what the whole run will cost on this machine."""
-        untimed = "; its env steps, a few per cent, not yet timed" if untimed_steps else ""
+        untimed = "; its env steps not timed (not a simulation)" if untimed_steps else ""
         cpu = ("; the paper profile on a CPU: --profile cpu is the protocol at a CPU's budget "
                "(docs/profiles.md)") if paper_on_cpu else ""
         self.note(f"estimated wall time of the whole run on this machine: {eta.duration(total_s)} "

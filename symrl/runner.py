@@ -27,7 +27,7 @@ from symrl import atomic_file, checkpoint, eta, registry, rundir
 from symrl.api import Agent, Spaces
 from symrl.buffer import Episode, EpisodeBuffer
 from symrl.check import prove_symmetry
-from symrl.demo_cache import demo_cache_complete, demos_for_run
+from symrl.demo_cache import demos_for_run
 from symrl.errors import DataError, SymrlError
 from symrl.groups import load_group
 from symrl.reps import Layout
@@ -158,6 +158,9 @@ def make_actor(agent: Agent, state: Any, action_dim: int, next_key: Callable[[],
     return act, reset
 
 
+PROBE_SEED_OFFSET = 777_777   # the cost probe's env and key: apart from the run's and the eval's
+
+
 @dataclass
 class UpdateTiming:
     """The update's wall time per call, for the run's cost: the first stretch compiles, so the
@@ -165,7 +168,7 @@ class UpdateTiming:
 
     calls: int = 0
     latest_s: float = 0.0
-    demos_recorded: bool = False
+    step_s: float | None = None      # an env step with the policy acting, once probed
     announced: bool = False
 
     def timed(self, n: int, seconds: float) -> None:
@@ -274,13 +277,26 @@ class Runner:
 
     def _rates(self) -> eta.Rates | None:
         """The update's rate once two stretches of updates are timed (the first compiles), and
-        the env step's from the demonstrations recorded in this process (0 when they came from
-        the cache: env steps are a few per cent of a run)."""
+        the env step's, with the policy acting, from a probe (0 where the task's env is not a
+        simulation: a probe would move a robot)."""
         if self._timing.update_s is None:
             return None
-        demo_steps = int(self.buffer.lengths[: len(self.buffer)][self.buffer.expert[: len(self.buffer)]].sum())
-        demo_s = self.counters.time_split.get("demos", 0.0) if self._timing.demos_recorded else 0.0
-        return eta.Rates(self._timing.update_s, demo_s / demo_steps if demo_steps else 0.0)
+        if self._timing.step_s is None:
+            self._timing.step_s = (self._probe_step_s() if getattr(self.task, "simulated", True)
+                                   else 0.0)
+        return eta.Rates(self._timing.update_s, self._timing.step_s)
+
+    def _probe_step_s(self) -> float:
+        """Seconds per env step with the policy acting, on an env and a key of the probe's own,
+        so that the run's random streams are untouched: one episode compiles, one is timed."""
+        env = self.task.make_env(self.spec.train.seed + PROBE_SEED_OFFSET, self.observation)
+        keys = iter(jax.random.split(jax.random.PRNGKey(PROBE_SEED_OFFSET), 2 * self.max_len + 2))
+        act, reset = make_actor(self.agent, self.state, self.spaces.action_dim,
+                                lambda: next(keys), deterministic=True)
+        rollout(env, act, reset)
+        started = time.perf_counter()
+        result = rollout(env, act, reset)
+        return (time.perf_counter() - started) / max(1, result.length)
 
     def eta_s(self) -> float | None:
         """Seconds to the end of the run: phase 2's own pace once it has one, else the rates."""
@@ -382,7 +398,6 @@ class Runner:
         """Demonstrations when the spec asks for them; else a random-action warm-up."""
         train = self.spec.train
         if train.demos > 0:
-            self._timing.demos_recorded = not demo_cache_complete(self.spec, self.runs_root)
             with self.watch("demos"):
                 episodes = self.demonstrations()
             for episode in episodes:

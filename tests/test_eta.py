@@ -46,3 +46,21 @@ def test_a_run_says_once_what_it_will_cost_and_its_lines_carry_an_eta(tmp_path, 
     assert len(evals) == 4 and all(", ETA " in line for line in evals[1:])
     estimated = {row["estimated_wall_time_s"] for row in history[1:]}   # said once, then kept
     assert len(estimated) == 1 and estimated.pop() > 0
+
+
+def test_a_task_that_drives_a_robot_is_never_probed(tmp_path, capsys):
+    spec = tmp_path / "point.yaml"
+    spec.write_text(textwrap.dedent("""
+        task: {name: fake_point}
+        group: FxyR4
+        agent: {name: sac_obs, params: {batch_size: 16}}
+        train: {env_steps: 200, demos: 0, warmup_steps: 60, eval_every: 100}
+        eval: {episodes: 2}
+    """))
+    runner = Runner(load_spec(str(spec)), run_dir=tmp_path / "r")
+    made = []
+    runner.task.simulated = False
+    runner.task.make_env = lambda *args: made.append(args)
+    runner.run()
+    assert made == []
+    assert "its env steps not timed (not a simulation)" in capsys.readouterr().err

@@ -31,6 +31,8 @@ class PegInHoleHardwareTask(PegInHoleTask):
         super().__init__(config)
         mdl.add_flange_ft_sensor(self.mjcf_model, ft_filter.STATE_SIZE)
         self._robot: ur_backend.URBackend | None = None
+        # Whether an env is a simulation: the runner probes a simulated env's cost, never a robot.
+        self.simulated = config.backend != "ur"
 
     def make_env(self, seed: int, observation: str = "pomdp") -> HardwareEnv:
         """A seeded env on a fresh simulated backend, or on the (one) connected robot."""
