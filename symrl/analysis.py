@@ -298,16 +298,20 @@ def evaluation_table(runs: Sequence[Path], budget: int | None = None) -> list[st
     return lines
 
 
-def seed_table(runs: Sequence[Path], threshold: float = 0.9, budget: int | None = None) -> list[str]:
+def seed_table(runs: Sequence[Path], threshold: float = 0.9, budget: int | None = None,
+               phase1: bool = False) -> list[str]:
     """One markdown row per run: when it first reached `threshold` success (env steps and the
     run's wall time then, phase 1 included), its success and episode length at the last
     evaluation, its mean success over all evaluations (the area under its learning curve: the
     sample efficiency that a final success of 100 % hides), its mean Q after phase 1, and its
-    wall time so far."""
+    wall time so far.  With `phase1`, two more columns: phase 1's updates and its own wall time
+    (`time/phase1_s`; "–" in a run written before the runner timed it): where much of a run's
+    wall time goes when its demonstrations are many."""
+    extra = (" phase 1 updates | phase 1 time |", "---:|---:|") if phase1 else ("", "")
     lines = [f"| spec | agent | seed | first ≥ {threshold:.0%} (env steps) | wall time then | "
              "success at the end | length at the end | mean success over evaluations | "
-             "Q after phase 1 | wall time | env steps |",
-             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             f"Q after phase 1 | wall time | env steps |{extra[0]}",
+             f"|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|{extra[1]}"]
     read = read_runs(runs, budget)
     for (record, rows), (spec, agent) in zip(read, _labels([record for record, _ in read])):
         first = next((r for r in rows if r["success_rate"] >= threshold), None)
@@ -320,5 +324,12 @@ def seed_table(runs: Sequence[Path], threshold: float = 0.9, budget: int | None 
         lines.append(f"| {spec} | {agent} | {record['spec']['train']['seed']} | {reached[0]} | "
                      f"{reached[1]} | {last['success_rate']:.0%} | {last['mean_length']:.1f} | "
                      f"{area:.0%} | {q_text} | {last['wall_time_s'] / 60:.1f} min | "
-                     f"{last['env_steps']:.0f} |")
+                     f"{last['env_steps']:.0f} |" + (_phase1_cells(rows[0]) if phase1 else ""))
     return lines
+
+
+def _phase1_cells(first: dict) -> str:
+    """Phase 1's updates and wall time, from the first evaluation's row (made right after it)."""
+    seconds = first.get("time/phase1_s")
+    time_text = f"{seconds / 60:.1f} min" if isinstance(seconds, float) else ABSENT
+    return f" {first['updates']:.0f} | {time_text} |"

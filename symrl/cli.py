@@ -152,14 +152,16 @@ def cmd_table(args: argparse.Namespace) -> int:
     from symrl.analysis import evaluation_table, seed_table, table, variant_table
     if args.length and not args.by:
         raise SymrlError("--length: goes with --by (it changes what --by's cells show)")
+    if args.phase1 and not args.seeds:
+        raise SymrlError("--phase1: goes with --seeds (it adds two columns to --seeds' rows)")
     runs = _results(args.runs)
     if args.by:
         lines = variant_table(runs, args.by, args.budget, args.length)
     elif args.evals:
         lines = evaluation_table(runs, args.budget)
     else:
-        lines = seed_table(runs, budget=args.budget) if args.seeds else table(runs, args.budget,
-                                                                              args.markdown)
+        lines = seed_table(runs, budget=args.budget, phase1=args.phase1) if args.seeds else \
+            table(runs, args.budget, args.markdown)
     print("\n".join(lines))
     return 0
 
@@ -301,6 +303,8 @@ def build_parser() -> argparse.ArgumentParser:
     tb.add_argument("--length", action="store_true",
                     help="with --by: each cell the converged episode length and the success over "
                          "the same last evaluations (Table II by part: --by task.params.part)")
+    tb.add_argument("--phase1", action="store_true",
+                    help="with --seeds: two more columns, phase 1's updates and its wall time")
     dc = sub.add_parser("docs", help="rewrite the marked tables of README.md and docs/ from their commands",
                         description="A marked table sits between <!-- table: COMMAND --> and "
                                     "<!-- /table -->, and is exactly what COMMAND (a symrl table "

@@ -49,3 +49,31 @@ def test_length_without_by_is_a_one_line_error(tmp_path, capsys):
     assert main(["table", "--length", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip()
     assert err == "symrl: --length: goes with --by (it changes what --by's cells show)"
+
+
+def test_phase1_adds_phase_1s_updates_and_wall_time_to_the_seed_rows(tmp_path, capsys):
+    exported(tmp_path, "rsac", 0, "square", [0, 200], [0.0, 1.0], [200.0, 12.0])
+    exported(tmp_path / "old", "rsac", 1, "square", [0, 200], [0.0, 1.0], [200.0, 14.0])
+    for folder, seed, extra in ((tmp_path, 0, {"time/phase1_s": 90.0}), (tmp_path / "old", 1, {})):
+        stem = folder / f"cpu_rsac_seed{seed}"
+        rows = [{**row, "updates": 600 + row["env_steps"], "wall_time_s": 120.0 + row["env_steps"],
+                 "train/q_mean": 0.5, **extra} for row in rundir.read_metrics(stem)]
+        rundir.write_metrics(folder, rows)
+        (folder / rundir.METRICS_FILE).replace(rundir.run_file(stem, rundir.METRICS_FILE))
+    assert main(["table", "--seeds", "--phase1", str(tmp_path)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].endswith("| wall time | env steps | phase 1 updates | phase 1 time |")
+    assert lines[1].count("|") == lines[0].count("|")
+    # phase 1's updates are those of the first evaluation, made right after it; a run written
+    # before the runner timed phase 1 shows its time as "–"
+    assert lines[2].endswith("| 5.3 min | 200 | 600 | 1.5 min |")
+    assert lines[3].endswith("| 5.3 min | 200 | 600 | – |")
+    assert main(["table", "--seeds", str(tmp_path)]) == 0
+    assert "phase 1 updates" not in capsys.readouterr().out
+
+
+def test_phase1_without_seeds_is_a_one_line_error(tmp_path, capsys):
+    exported(tmp_path, "rsac", 0, "square", [0, 200], [0.0, 1.0], [9.0, 9.0])
+    assert main(["table", "--phase1", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "symrl: --phase1: goes with --seeds (it adds two columns to --seeds' rows)"
