@@ -33,7 +33,8 @@ def spec_file(tmp_path, text=SPEC):
 
 
 def without_wall_time(history):
-    return [{k: v for k, v in row.items() if k != "wall_time_s" and not k.startswith("time/")}
+    return [{k: v for k, v in row.items()
+             if k not in ("wall_time_s", "estimated_wall_time_s") and not k.startswith("time/")}
             for row in history]
 
 
