@@ -30,16 +30,20 @@ def test_durations_read_at_a_glance(seconds, text):
     assert eta.duration(seconds) == text
 
 
-def test_a_run_says_once_what_it_will_cost_and_its_lines_carry_an_eta(tmp_path, capsys):
+def _point_spec(tmp_path, env_steps: int) -> str:
     spec = tmp_path / "point.yaml"
-    spec.write_text(textwrap.dedent("""
-        task: {name: fake_point}
+    spec.write_text(textwrap.dedent(f"""
+        task: {{name: fake_point}}
         group: FxyR4
-        agent: {name: sac_obs, params: {batch_size: 16}}
-        train: {env_steps: 300, demos: 0, warmup_steps: 60, eval_every: 100}
-        eval: {episodes: 2}
+        agent: {{name: sac_obs, params: {{batch_size: 16}}}}
+        train: {{env_steps: {env_steps}, demos: 0, warmup_steps: 60, eval_every: 100}}
+        eval: {{episodes: 2}}
     """))
-    history = Runner(load_spec(str(spec)), run_dir=tmp_path / "r").run()
+    return str(spec)
+
+
+def test_a_run_says_once_what_it_will_cost_and_its_lines_carry_an_eta(tmp_path, capsys):
+    history = Runner(load_spec(_point_spec(tmp_path, 300)), run_dir=tmp_path / "r").run()
     err = capsys.readouterr().err
     assert err.count("estimated wall time of the whole run on this machine:") == 1
     evals = [line for line in err.splitlines() if line.startswith("eval @")]
@@ -49,15 +53,7 @@ def test_a_run_says_once_what_it_will_cost_and_its_lines_carry_an_eta(tmp_path, 
 
 
 def test_a_task_that_drives_a_robot_is_never_probed(tmp_path, capsys):
-    spec = tmp_path / "point.yaml"
-    spec.write_text(textwrap.dedent("""
-        task: {name: fake_point}
-        group: FxyR4
-        agent: {name: sac_obs, params: {batch_size: 16}}
-        train: {env_steps: 200, demos: 0, warmup_steps: 60, eval_every: 100}
-        eval: {episodes: 2}
-    """))
-    runner = Runner(load_spec(str(spec)), run_dir=tmp_path / "r")
+    runner = Runner(load_spec(_point_spec(tmp_path, 200)), run_dir=tmp_path / "r")
     made = []
     runner.task.simulated = False
     runner.task.make_env = lambda *args: made.append(args)
