@@ -107,9 +107,10 @@ def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], 
             watch: Stopwatch | None = None) -> Rollout:
     """One episode.  A diverging simulation (PhysicsError, a non-finite observation, or the env's
     own `diverged` flag) ends the episode and drops the broken step: it is reported, never raised,
-    and never stored as a terminal transition.  An env whose `impossible` is set after the episode
-    (a state its physics should not reach) marks the rollout, for the runner to count.  `observe(env)` sees every state (e.g. to render);
-    `watch` times the policy ("acting") and the environment ("simulation")."""
+    and never stored as a terminal transition.  An env's `impossible` (what state its physics
+    should not have reached) is carried into the rollout, for the runner to count and name.
+    `observe(env)` sees every state (e.g. to render); `watch` times the policy ("acting") and
+    the environment ("simulation")."""
     watch = watch or Stopwatch()
     ts = env.reset()
     reset()

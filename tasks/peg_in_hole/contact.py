@@ -43,11 +43,10 @@ class ContactModel:
 # e-Series limits its tool force to 150 N by default; `authors` always had that limit, `damped`
 # (an unbounded servo whose target winds up against the plate) gets it with the solid cell.
 BEND_LIMIT_DEG = 85.0
-ARM_FORCE_LIMIT_N = AUTHORS_ARM_FORCE_LIMIT_N
 
 CONTACT_MODELS: dict[str, ContactModel] = {
     "solid": ContactModel(arm_collides=True, bend_limit_deg=BEND_LIMIT_DEG, compression_stop=True,
-                          arm_force_limit_n=ARM_FORCE_LIMIT_N, reference_condim=True),
+                          arm_force_limit_n=AUTHORS_ARM_FORCE_LIMIT_N, reference_condim=True),
     "pass_through": ContactModel(arm_collides=False, bend_limit_deg=None, compression_stop=False,
                                  arm_force_limit_n=None, reference_condim=False),
 }
