@@ -20,7 +20,8 @@ import argparse
 import numpy as np
 
 from symrl.policy import TrainedPolicy
-from symrl.runner import observation_kind, rollout
+from symrl.episodes import rollout
+from symrl.runner import observation_kind
 from symrl.tasks.peg_in_hole import task as tsk
 
 TIP_ON_AXIS_M, PEG_OFF_AXIS_M = 0.002, 0.005

@@ -20,7 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from symrl import rundir
-from symrl.runner import Runner, rollout
+from symrl.episodes import rollout
+from symrl.runner import Runner
 from symrl.spec import load_spec
 
 

@@ -16,7 +16,8 @@ import argparse
 import numpy as np
 
 from symrl.policy import TrainedPolicy
-from symrl.runner import observation_kind, rollout
+from symrl.episodes import rollout
+from symrl.runner import observation_kind
 
 
 def trace(run_dir: str, episodes: int, steps: list[int], seed: int = 12345) -> list[str]:

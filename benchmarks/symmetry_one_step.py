@@ -22,7 +22,7 @@ import numpy as np
 import report
 
 from symrl.reps import representation
-from symrl.runner import flat_obs
+from symrl.episodes import flat_obs
 from symrl.spec import build_task, load_spec
 from symrl.tasks.peg_in_hole.task import FORCE_SCALE_N, POSITION_SCALE_M
 

@@ -12,7 +12,7 @@ import argparse
 import numpy as np
 
 from symrl.policy import TrainedPolicy
-from symrl.runner import flat_obs
+from symrl.episodes import flat_obs
 from symrl.tasks.peg_in_hole.task import FORCE_SCALE_N, POSITION_SCALE_M
 
 

@@ -28,6 +28,8 @@ class Task(Protocol):
     check_symmetry(group): raise SymmetryError naming the first element that is not a symmetry.
     expert(seed): a privileged scripted policy for demonstrations, or None when the task has none;
       it is called as policy(env) -> action after each time step and may read the env's state.
+    An env may offer `state_observation()`, the privileged state (state_dim values) that every
+      recorded episode carries (symrl.episodes); one without it (a robot) records an empty state.
     A task whose env has MuJoCo `physics` may also implement `PhysicsSymmetry`.
     A task may also find its own largest symmetry group, `symmetry_group() -> FiniteGroup`
       (proven), which `symrl check` and `symrl symmetries` report.

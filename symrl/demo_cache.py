@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from symrl import demos
+from symrl import demos, episodes
 from symrl.buffer import Episode
 from symrl.config import to_plain
 from symrl.errors import DataError
@@ -52,7 +52,7 @@ def demos_for_run(task: Any, spec: Spec, observation: str, runs_root: Path) -> l
                 demos.generate_demos(task, wanted, folder, seed=DEMO_SEED)
     obs_dim = task.state_dim if observation == "state" else task.obs_layout.dim
     loaded = [d for d in demos.load_demos(folder, task.obs_layout.dim, task.action_layout.dim)
-              if d.discounts[-1] == 0.0 and d.rewards[-1] > 0.0]
+              if episodes.succeeded(d.rewards, d.discounts)]
     if len(loaded) < n:
         raise DataError(f"{folder}: {len(loaded)} successful demonstrations, the spec asks for {n} "
                         "(train.demos)")

@@ -1,12 +1,7 @@
 """Expert demonstrations: generate them with a task's scripted expert, save and load them.
 
-One `.npz` per episode, `episode_00000.npz`, ..., with
-    obs       (L+1, obs_dim)    POMDP observations o_0 … o_L
-    state     (L+1, state_dim)  the privileged state observations (for SAC-State)
-    actions   (L, act_dim)
-    rewards   (L,)
-    discounts (L,)              0 where the step terminated the episode, 1 otherwise
-    expert    ()                True: recorded by a demonstrator
+One `.npz` per episode, `episode_00000.npz`, ..., in the format of `symrl.episodes`, which
+records them.  Files without `state` (written before every recording carried it) still load.
 """
 
 from __future__ import annotations
@@ -18,15 +13,15 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from symrl import atomic_file
+from symrl import episodes
 from symrl.errors import DataError
 
 
 class Demo(NamedTuple):
-    """One loaded episode; `state` is None when the file has no state observations."""
+    """One loaded episode; `state` is (L+1, 0) when the file has no state observations."""
 
     obs: np.ndarray
-    state: np.ndarray | None
+    state: np.ndarray
     actions: np.ndarray
     rewards: np.ndarray
     discounts: np.ndarray
@@ -71,23 +66,10 @@ def generate_demos(task: Any, n: int, out_dir: str | Path, seed: int = 0) -> Dem
         policy = task.expert(seed + i)
         if policy is None:
             raise DataError(f"task {type(task).__name__} has no scripted expert to record demos with")
-        ts = env.reset()
-        obs, states = [ts.observation], [env.state_observation()]
-        actions, rewards, discounts = [], [], []
-        while not ts.last():
-            action = np.asarray(policy(env), dtype=np.float64)
-            ts = env.step(action)
-            obs.append(ts.observation)
-            states.append(env.state_observation())
-            actions.append(action)
-            rewards.append(ts.reward)
-            discounts.append(ts.discount)
-        successes += int(ts.discount == 0.0 and ts.reward > 0.5)
-        lengths.append(len(actions))
-        atomic_file.save_npz(out / f"episode_{i:05d}.npz", {
-            "obs": np.array(obs), "state": np.array(states), "actions": np.array(actions),
-            "rewards": np.array(rewards, dtype=np.float64),
-            "discounts": np.array(discounts, dtype=np.float64), "expert": np.array(True)})
+        recording = episodes.rollout(env, lambda obs, prev: np.asarray(policy(env), np.float64))
+        recording.save(out / f"episode_{i:05d}.npz")
+        successes += recording.success
+        lengths.append(recording.length)
     return DemoSummary(n, successes, tuple(lengths), str(out))
 
 
@@ -137,5 +119,6 @@ def _load_one(file: Path, obs_dim: int, action_dim: int) -> Demo:
     for key in ("obs", "state", "actions", "rewards", "discounts"):
         if key in episode and not np.all(np.isfinite(episode[key])):
             raise DataError(f"{file}: {key} contains NaN or inf")
-    return Demo(obs, episode.get("state"), actions, episode["rewards"], episode["discounts"],
+    state = episode.get("state", np.zeros((length + 1, 0)))
+    return Demo(obs, state, actions, episode["rewards"], episode["discounts"],
                 bool(episode.get("expert", True)), str(file))

@@ -14,7 +14,7 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from symrl.runner import flat_obs
+from symrl.episodes import flat_obs
 
 
 class GymView(gymnasium.Env):

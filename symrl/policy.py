@@ -7,8 +7,9 @@ import jax
 import numpy as np
 
 from symrl import checkpoint, rundir
+from symrl.episodes import rollout
 from symrl.errors import DataError
-from symrl.runner import build, make_actor, observation_kind, rollout
+from symrl.runner import build, make_actor, observation_kind
 from symrl.spec import Spec, spec_from_record
 
 

@@ -20,7 +20,6 @@ from typing import Any, Callable
 
 import dm_env
 import jax
-from dm_control.rl.control import PhysicsError
 import numpy as np
 
 from symrl import atomic_file, checkpoint, eta, registry, rundir
@@ -28,6 +27,7 @@ from symrl.api import Agent, Spaces
 from symrl.buffer import Episode, EpisodeBuffer
 from symrl.check import prove_symmetry
 from symrl.demo_cache import demos_for_run
+from symrl.episodes import Recording, rollout
 from symrl.errors import DataError, SymrlError
 from symrl.groups import load_group
 from symrl.reps import Layout
@@ -36,13 +36,6 @@ from symrl.spec import Spec, build_task
 from symrl.timing import Stopwatch
 
 TRIVIAL_GROUP = "trivial"
-
-
-def flat_obs(observation: Any) -> np.ndarray:
-    """dm_control returns an OrderedDict of arrays; agents see one flat float32 vector."""
-    if isinstance(observation, dict):
-        return np.concatenate([np.ravel(v) for v in observation.values()]).astype(np.float32)
-    return np.asarray(observation, np.float32).ravel()
 
 
 def observation_kind(spec: Spec) -> str:
@@ -91,58 +84,6 @@ def set_random_state(rand: Any, state: Any) -> None:
         rand.bit_generator.state = state
 
 
-@dataclass
-class Rollout:
-    episode: Episode | None
-    success: bool
-    length: int
-    ret: float
-    diverged: bool
-    impossible: str | None = None   # what the env said was out of its world's reach, if anything
-
-
-def rollout(env: dm_env.Environment, policy: Callable[[np.ndarray, np.ndarray], np.ndarray],
-            reset: Callable[[], None] = lambda: None,
-            observe: Callable[[dm_env.Environment], None] = lambda env: None,
-            watch: Stopwatch | None = None) -> Rollout:
-    """One episode.  A diverging simulation (PhysicsError, a non-finite observation, or the env's
-    own `diverged` flag) ends the episode and drops the broken step: it is reported, never raised,
-    and never stored as a terminal transition.  An env's `impossible` (what state its physics
-    should not have reached) is carried into the rollout, for the runner to count and name.
-    `observe(env)` sees every state (e.g. to render); `watch` times the policy ("acting") and
-    the environment ("simulation")."""
-    watch = watch or Stopwatch()
-    ts = env.reset()
-    reset()
-    observe(env)
-    obs, actions, rewards, discounts = [flat_obs(ts.observation)], [], [], []
-    diverged = False
-    while not ts.last():
-        with watch("acting"):
-            action = np.asarray(policy(obs[-1], actions[-1] if actions else None), np.float32)
-        try:
-            with watch("simulation"):
-                ts = env.step(action)
-            next_obs = flat_obs(ts.observation)
-        except PhysicsError:
-            diverged = True
-            break
-        if getattr(env, "diverged", False) or not np.all(np.isfinite(next_obs)):
-            diverged = True  # tasks that catch their own instability say so with env.diverged
-            break
-        observe(env)
-        obs.append(next_obs)
-        actions.append(action)
-        rewards.append(float(ts.reward or 0.0))
-        discounts.append(float(ts.discount))
-    n = len(actions)
-    success = bool(n and discounts[-1] == 0.0 and rewards[-1] > 0.0 and not diverged)
-    episode = Episode(np.stack(obs), np.stack(actions), np.asarray(rewards, np.float32),
-                      np.asarray(discounts, np.float32)) if n else None
-    return Rollout(episode, success, n, float(sum(rewards)), diverged,
-                   getattr(env, "impossible", None))
-
-
 def make_actor(agent: Agent, state: Any, action_dim: int, next_key: Callable[[], Any],
                deterministic: bool) -> tuple[Callable, Callable[[], None]]:
     """An (obs, prev_action) -> action closure holding its recurrent carry, and its reset."""
@@ -150,7 +91,7 @@ def make_actor(agent: Agent, state: Any, action_dim: int, next_key: Callable[[],
     zero = np.zeros(action_dim, np.float32)
 
     def act(obs: np.ndarray, prev: np.ndarray | None) -> np.ndarray:
-        action, holder["carry"] = agent.act(state, holder["carry"], obs,
+        action, holder["carry"] = agent.act(state, holder["carry"], np.asarray(obs, np.float32),
                                             zero if prev is None else prev, next_key(), deterministic)
         return np.asarray(action)
 
@@ -411,14 +352,15 @@ class Runner:
         rand = np.random.default_rng(train.seed + 1)
         started = time.perf_counter()
         while self.counters.env_steps < train.warmup_steps:
-            result = rollout(self.env, lambda obs, prev: rand.uniform(-1, 1, self.spaces.action_dim))
+            result = rollout(self.env, lambda obs, prev: rand.uniform(
+                -1, 1, self.spaces.action_dim).astype(np.float32))
             self._record(result)
         self.counters.wall_time_s += time.perf_counter() - started
         if len(self.buffer) == 0:
             raise SymrlError(f"{self.spec.source}: nothing to learn from: set train.demos > 0 "
                              "(a task with an expert) or train.warmup_steps > 0")
 
-    def _record(self, result: Rollout) -> None:
+    def _record(self, result: Recording) -> None:
         c = self.counters
         c.env_steps += result.length
         c.episodes += 1

@@ -79,7 +79,7 @@ def assert_task_symmetry(task: Any, group: FiniteGroup | str, seed: int = 0, ste
     """
     import mujoco
 
-    from symrl.runner import flat_obs
+    from symrl.episodes import flat_obs
 
     if not callable(getattr(task, "transform_physics_state", None)):
         raise TypeError(f"{type(task).__name__} has no transform_physics_state(physics, g) "

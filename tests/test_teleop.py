@@ -42,4 +42,5 @@ def test_a_driven_episode_is_saved_as_a_loadable_demonstration(tmp_path):
     demos = load_demos(tmp_path / "demos", task.obs_layout.dim, task.action_layout.dim)
     assert [len(d.actions) for d in demos] == [first.length, 50]
     assert demos[0].expert and demos[0].discounts[-1] == 0.0 and demos[0].rewards[-1] == 1.0
-    assert demos[1].discounts[-1] == 1.0 and demos[0].state is None
+    assert demos[1].discounts[-1] == 1.0
+    assert demos[0].state.shape == (first.length + 1, task.state_dim)   # simulated: privileged state

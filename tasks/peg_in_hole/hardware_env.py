@@ -56,7 +56,10 @@ class HardwareEnv(dm_env.Environment):
         return self.backend.physics
 
     def state_observation(self) -> np.ndarray:
-        return tsk.state_observation(self.physics)
+        """The privileged state on a simulated backend; empty on a robot, which has none, so
+        that a teleoperated episode records the same fields there (symrl.episodes)."""
+        physics = getattr(self.backend, "physics", None)
+        return np.zeros(0) if physics is None else tsk.state_observation(physics)
 
     def action_spec(self) -> specs.BoundedArray:
         return specs.BoundedArray((tsk.ACTION_DIM,), np.float64, -1.0, 1.0, name="delta")

@@ -1,6 +1,6 @@
 """Demonstrations by teleoperation: key or stick input → δ, one episode → a symrl demo `.npz`.
 
-The operator drives the same environment the agent learns in (`symrl.demos` format), so the
+The operator drives the same environment the agent learns in (`symrl.episodes` format), so the
 demonstrations have the agent's action limits, safety limits, rewards and episode ends; on a
 robot, that is the same backend as well.  Reading the device is the caller's part
 (docs/real-robot.md shows a terminal keyboard and a pygame gamepad).
@@ -14,6 +14,8 @@ from typing import Callable, Iterable, Mapping, Sequence
 
 import dm_env
 import numpy as np
+
+from symrl import episodes
 
 # Hole-frame directions: a/d −x/+x, s/w −y/+y, f/r down/up; anything else is a pause.
 KEY_BINDINGS: Mapping[str, tuple[float, float, float]] = {
@@ -52,18 +54,6 @@ def record_episode(env: dm_env.Environment, next_action: Callable[[np.ndarray], 
                    path: str | Path) -> RecordedEpisode:
     """Run one episode with `next_action(observation) -> action` and save it to `path` as a
     demonstration.  Failed episodes are saved too; the runner loads only successful ones."""
-    ts = env.reset()
-    obs, actions, rewards, discounts = [ts.observation], [], [], []
-    while not ts.last():
-        action = np.asarray(next_action(ts.observation), dtype=np.float64)
-        ts = env.step(action)
-        obs.append(ts.observation)
-        actions.append(action)
-        rewards.append(ts.reward)
-        discounts.append(ts.discount)
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    np.savez(out, obs=np.array(obs), actions=np.array(actions),
-             rewards=np.array(rewards, dtype=np.float64),
-             discounts=np.array(discounts, dtype=np.float64), expert=np.array(True))
-    return RecordedEpisode(out, len(actions), bool(discounts[-1] == 0.0 and rewards[-1] > 0.0))
+    recording = episodes.rollout(
+        env, lambda obs, prev: np.asarray(next_action(obs), dtype=np.float64))
+    return RecordedEpisode(recording.save(path), recording.length, recording.success)
