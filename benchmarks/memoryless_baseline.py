@@ -32,7 +32,7 @@ import variant_properties as props
 from memoryless_controller import VARIANTS, Controller
 
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
-from symrl.tasks.peg_in_hole import task as tsk
+from symrl.tasks.peg_in_hole import env as tsk
 
 SHAPES = ("square", "round", "hexagon", "triangle", "pentagon")
 # docs/reference-simulator.md §7: successes of 20 (seeds 1000-1019), tol 4 mm, descent -0.5.

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symrl.tasks.peg_in_hole import task as tsk
+from symrl.tasks.peg_in_hole import env as tsk
 
 VARIANTS = {"damped": {"dynamics": "damped"}, "authors": {"dynamics": "authors"},
             "hidden": {"dynamics": "authors", "hidden_state": True}}

@@ -22,7 +22,7 @@ import numpy as np
 from symrl.policy import TrainedPolicy
 from symrl.episodes import rollout
 from symrl.runner import observation_kind
-from symrl.tasks.peg_in_hole import task as tsk
+from symrl.tasks.peg_in_hole import env as tsk
 
 TIP_ON_AXIS_M, PEG_OFF_AXIS_M = 0.002, 0.005
 

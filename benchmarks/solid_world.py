@@ -24,7 +24,7 @@ import report
 
 from symrl.tasks.peg_in_hole import PARTS, PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import model as mdl, probes, solidity
-from symrl.tasks.peg_in_hole import task as tsk
+from symrl.tasks.peg_in_hole import env as tsk
 from symrl.tasks.peg_in_hole.contact import CONTACT_MODELS, ContactModel
 
 OFFSETS_M = (0.01, 0.016, 0.022, 0.028, 0.034, 0.04)

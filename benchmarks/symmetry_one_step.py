@@ -24,7 +24,7 @@ import report
 from symrl.reps import representation
 from symrl.episodes import flat_obs
 from symrl.spec import build_task, load_spec
-from symrl.tasks.peg_in_hole.task import FORCE_SCALE_N, POSITION_SCALE_M
+from symrl.tasks.peg_in_hole.env import FORCE_SCALE_N, POSITION_SCALE_M
 
 SPECS = {"square": "square_FxyR4", "cross": "cross_FxyR4", "round": "round_FxyR4",
          "triangle": "triangle_R3", "pentagon": "pentagon_R5", "hexagon": "hexagon_R6",

@@ -20,7 +20,7 @@ import report
 
 from symrl.cores import pin_to_one_core
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
-from symrl.tasks.peg_in_hole import task as tsk
+from symrl.tasks.peg_in_hole import env as tsk
 from symrl.tasks.peg_in_hole.model import TIMESTEP_S
 
 PARTS = ("triangle", "square", "pentagon", "hexagon", "round")

@@ -12,7 +12,7 @@ import numpy as np
 
 from memoryless_controller import VARIANTS, Controller
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
-from symrl.tasks.peg_in_hole import task as tsk
+from symrl.tasks.peg_in_hole import env as tsk
 from symrl.tasks.peg_in_hole.probes import push_peg_end
 
 PROBE_FORCE_N = 1.0

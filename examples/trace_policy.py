@@ -13,7 +13,7 @@ import numpy as np
 
 from symrl.policy import TrainedPolicy
 from symrl.episodes import flat_obs
-from symrl.tasks.peg_in_hole.task import FORCE_SCALE_N, POSITION_SCALE_M
+from symrl.tasks.peg_in_hole.env import FORCE_SCALE_N, POSITION_SCALE_M
 
 
 def main() -> None:

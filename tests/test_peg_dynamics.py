@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
-from symrl.tasks.peg_in_hole import model as mdl, task as tsk, variants
+from symrl.tasks.peg_in_hole import env as peg_env, model as mdl, variants
 from symrl.tasks.peg_in_hole.probes import push_peg_end
 from symrl.testing import assert_task_symmetry
 
@@ -27,14 +27,14 @@ def _impulse_response(dynamics: str, axis: int) -> np.ndarray:
     env = _task(dynamics=dynamics).make_env(0)
     env.reset()
     start = np.array([0.0, 0.0, 0.08])
-    tsk.place_arm(env.physics, start)
+    peg_env.place_arm(env.physics, start)
     env.physics.forward()
     out = []
     for t in range(5):
         action = np.zeros(3)
         action[axis] = 1.0 if t == 0 else 0.0
         env.step(action)
-        out.append((env.physics.site_pos("arm_tip")[axis] - start[axis]) / tsk.ACTION_STEP_M)
+        out.append((env.physics.site_pos("arm_tip")[axis] - start[axis]) / peg_env.ACTION_STEP_M)
     return np.array(out)
 
 
@@ -54,13 +54,13 @@ def test_the_authors_reset_lifts_the_arm_with_one_random_action():
     tips, moving = [], []
     for _ in range(30):
         ts = env.reset()
-        tip = ts.observation[:3] * tsk.POSITION_SCALE_M
+        tip = ts.observation[:3] * peg_env.POSITION_SCALE_M
         tips.append(tip)
         target = env.physics.data.ctrl[:3]
         moving.append(np.linalg.norm(target[:2] - tip[:2]))
         lifted = target[2] - variants.REST_HEIGHT_M
-        assert -1e-9 <= lifted <= variants.RESET_STEPS * tsk.ACTION_STEP_M + 1e-9
-        assert np.hypot(*target[:2]) <= variants.RESET_STEPS * tsk.ACTION_STEP_M + 1e-9
+        assert -1e-9 <= lifted <= variants.RESET_STEPS * peg_env.ACTION_STEP_M + 1e-9
+        assert np.hypot(*target[:2]) <= variants.RESET_STEPS * peg_env.ACTION_STEP_M + 1e-9
         assert np.allclose(ts.observation[3:], 0.0, atol=0.02)   # in free air
     angles = np.arctan2(np.array(tips)[:, 1], np.array(tips)[:, 0])
     assert np.ptp(angles) > np.pi          # every direction: the lift is rotation invariant
@@ -69,7 +69,7 @@ def test_the_authors_reset_lifts_the_arm_with_one_random_action():
 
 def test_the_lift_has_the_reference_spread_in_every_direction():
     rng = np.random.RandomState(0)
-    lifts = np.array([tsk.random_lift(rng) for _ in range(20000)])
+    lifts = np.array([peg_env.random_lift(rng) for _ in range(20000)])
     assert (lifts[:, 2] >= 0).all() and abs(np.mean(lifts[:, 2] == 0) - 0.5) < 0.02
     radius = np.hypot(lifts[:, 0], lifts[:, 1])
     box = np.hypot(*rng.uniform(-1, 1, (2, 20000)))
@@ -84,7 +84,7 @@ def test_the_peg_end_hangs_off_the_arm_tip_in_a_random_direction():
     directions = []
     for _ in range(12):
         ts = env.reset()
-        seen_tip = ts.observation[:2] * tsk.POSITION_SCALE_M
+        seen_tip = ts.observation[:2] * peg_env.POSITION_SCALE_M
         tip_to_hole = env.physics.site_pos("arm_tip")[:2] - env.physics.hole_pos()[:2]
         offset = tip_to_hole - seen_tip
         assert abs(np.linalg.norm(offset) - variants.TOOL_OFFSET_M) < 1e-9
@@ -99,7 +99,7 @@ def _compression_after_pressing(**params) -> tuple[float, float]:
     """(wrist compression m, |force| N) after pushing the tip 4 cm into the plate."""
     env = _task(**params).make_env(0)
     env.reset()
-    tsk.place_arm(env.physics, np.array([0.05, 0.0, 0.005]))   # the peg end just above the plate
+    peg_env.place_arm(env.physics, np.array([0.05, 0.0, 0.005]))   # the peg end just above the plate
     for _ in range(9):
         env.step(np.array([0.0, 0.0, -0.5]))
     return env.physics.named.data.qpos["wrist_z"][0], float(np.linalg.norm(env.physics.wrench_hole()[0]))
@@ -108,7 +108,7 @@ def _compression_after_pressing(**params) -> tuple[float, float]:
 def _rest_in_stop(**params) -> float:
     env = _task(**params).make_env(0)
     env.reset()
-    tsk.place_arm(env.physics, np.array([0.05, 0.0, 0.05]))
+    peg_env.place_arm(env.physics, np.array([0.05, 0.0, 0.05]))
     for _ in range(3):
         env.step(np.zeros(3))
     return env.physics.named.data.qpos["wrist_z"][0]
@@ -147,7 +147,7 @@ def test_the_wrist_bend_stiffness_sets_the_tilt_and_a_stiffer_one_tilts_like_the
 def test_the_authors_arm_pushes_at_most_its_force_limit():
     env = _task().make_env(0)
     env.reset()
-    tsk.place_arm(env.physics, np.array([0.05, 0.0, 0.0]))   # beside the hole, on the plate
+    peg_env.place_arm(env.physics, np.array([0.05, 0.0, 0.0]))   # beside the hole, on the plate
     forces = []
     for _ in range(30):   # drive the target 30 cm into the plate
         env.step(np.array([0.0, 0.0, -1.0]))
@@ -159,9 +159,10 @@ def test_the_authors_arm_pushes_at_most_its_force_limit():
 def test_the_step_cap_is_the_authors_ball_or_the_planar_disk():
     assert {name: v.step_cap for name, v in variants.VARIANTS.items()} == {"authors": "ball",
                                                                         "damped": "disk"}
-    np.testing.assert_allclose(tsk.effective_action([1, 1, -2], "disk"), [2 ** -0.5, 2 ** -0.5, -1])
-    np.testing.assert_allclose(tsk.effective_action([1, 1, -2], "ball"), [3 ** -0.5, 3 ** -0.5, -3 ** -0.5])
-    np.testing.assert_allclose(tsk.effective_action([0.3, -0.4, 0.5], "ball"), [0.3, -0.4, 0.5])
+    np.testing.assert_allclose(peg_env.effective_action([1, 1, -2], "disk"), [2 ** -0.5, 2 ** -0.5, -1])
+    np.testing.assert_allclose(peg_env.effective_action([1, 1, -2], "ball"),
+                               [3 ** -0.5, 3 ** -0.5, -3 ** -0.5])
+    np.testing.assert_allclose(peg_env.effective_action([0.3, -0.4, 0.5], "ball"), [0.3, -0.4, 0.5])
 
 
 def test_the_hidden_state_variant_moves_the_hole_and_only_the_expert_knows():
@@ -174,9 +175,9 @@ def test_the_hidden_state_variant_moves_the_hole_and_only_the_expert_knows():
         hole = env.physics.hole_pos()
         errors.append(np.linalg.norm(hole[:2]))
         assert np.linalg.norm(hole[:2]) <= config.hole_error_m + variants.TOOL_OFFSET_M + 1e-9
-        np.testing.assert_allclose(ts.observation[:3] * tsk.POSITION_SCALE_M,
+        np.testing.assert_allclose(ts.observation[:3] * peg_env.POSITION_SCALE_M,
                                    env.physics.site_pos("arm_tip"))   # the believed frame
-        state = env.state_observation()[:3] * tsk.POSITION_SCALE_M
+        state = env.state_observation()[:3] * peg_env.POSITION_SCALE_M
         np.testing.assert_allclose(state, env.physics.site_pos("peg_end") - hole)   # the true one
     assert max(errors) > 0.01
     hysteresis = make_task(PegInHoleConfig(part="square", hidden_state=True, wrist_friction_nm=0.01))

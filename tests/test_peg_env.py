@@ -10,7 +10,7 @@ import pytest
 from symrl import registry
 from symrl.errors import SpecError
 from symrl.tasks.peg_in_hole import PegInHoleConfig, ShapeConfig, make_task
-from symrl.tasks.peg_in_hole import geometry, task as tsk, variants
+from symrl.tasks.peg_in_hole import env as peg_env, geometry, variants
 
 SHAPES = ("triangle", "square", "pentagon", "hexagon", "round")
 
@@ -60,7 +60,7 @@ def test_randomised_start_in_bounds():
     starts = []
     for _ in range(40):
         ts = env.reset()
-        tip = ts.observation[:3] * tsk.POSITION_SCALE_M
+        tip = ts.observation[:3] * peg_env.POSITION_SCALE_M
         starts.append(tip)
         assert np.hypot(tip[0], tip[1]) <= variants.START_RADIUS_M + 1e-9
         assert variants.START_LIFT_M[0] - 1e-3 <= tip[2] <= variants.START_LIFT_M[1] + 1e-3
@@ -76,9 +76,9 @@ def test_leaving_the_workspace_terminates(tasks):
     while not ts.last():
         ts = env.step(np.array([0.7, 0.7, 0.0]))
         steps += 1
-    tip = ts.observation[:2] * tsk.POSITION_SCALE_M
+    tip = ts.observation[:2] * peg_env.POSITION_SCALE_M
     assert ts.discount == 0.0 and ts.reward == 0.0 and steps < 30
-    assert np.hypot(*tip) >= tsk.WORKSPACE_RADIUS_M
+    assert np.hypot(*tip) >= peg_env.WORKSPACE_RADIUS_M
 
 
 def test_time_limit_truncates_with_discount_one():
@@ -93,11 +93,11 @@ def test_time_limit_truncates_with_discount_one():
 def test_force_penalty(tasks):
     env = tasks["square"].make_env(0)
     env.reset()
-    tsk.place_arm(env.physics, np.array([0.05, 0.0, 0.02]))
+    peg_env.place_arm(env.physics, np.array([0.05, 0.0, 0.02]))
     rewards = []
     for _ in range(30):   # press down on the plate, far from the hole, ever harder
         ts = env.step(np.array([0.0, 0.0, -1.0]))
-        rewards.append((ts.reward, ts.observation[5] * tsk.FORCE_SCALE_N))
+        rewards.append((ts.reward, ts.observation[5] * peg_env.FORCE_SCALE_N))
     pressed = [r for r, fz in rewards if abs(fz) >= 25.0]
     assert pressed and all(r == pytest.approx(-0.1) for r in pressed)
 

@@ -11,8 +11,8 @@ import pytest
 
 from symrl.cli import main
 from symrl.spec import load_spec
-from symrl.tasks.peg_in_hole import (PegInHoleConfig, PegInHoleHardwareConfig, ft_filter,
-                                     make_hardware_task, model as mdl, task as tsk)
+from symrl.tasks.peg_in_hole import (PegInHoleConfig, PegInHoleHardwareConfig, env as peg_env,
+                                     ft_filter, make_hardware_task, model as mdl)
 from symrl.testing import assert_task_symmetry
 from test_malformed_specs import test_every_malformed_variant_is_one_line_and_exit_2 as check_malformed
 
@@ -75,7 +75,7 @@ def test_starts_just_above_the_plate_at_rest_and_tared(task):
     env = task.make_env(3)
     for _ in range(10):
         ts = env.reset()
-        tip = ts.observation[:3] * tsk.POSITION_SCALE_M
+        tip = ts.observation[:3] * peg_env.POSITION_SCALE_M
         assert np.hypot(tip[0], tip[1]) <= 0.05 + 1e-9 and 0.001 - 1e-6 <= tip[2] <= 0.003 + 1e-6
         np.testing.assert_array_equal(ts.observation[3:], 0.0)
 
@@ -101,7 +101,7 @@ def test_the_ablations_read_the_sensor_after_the_wrist_or_keep_the_static_load()
     ts = untared.reset()
     hanging = mdl.WRIST_MASS_KG + mdl.FT_MASS_KG + mdl.PEG_MASS_KG
     np.testing.assert_array_equal(untared.physics.data.userdata[6:], 0.0)
-    np.testing.assert_allclose(ts.observation[3:6] * tsk.FORCE_SCALE_N, [0, 0, hanging * 9.81],
+    np.testing.assert_allclose(ts.observation[3:6] * peg_env.FORCE_SCALE_N, [0, 0, hanging * 9.81],
                                atol=0.02)
 
 
@@ -125,7 +125,7 @@ def test_each_reset_tares_the_drift_away(task):
     env.reset()
     for _ in range(3):
         ts = env.step(np.array([0.0, 0.0, -1.0]))
-    assert not ts.last() and np.linalg.norm(ts.observation[3:6]) * tsk.FORCE_SCALE_N > 5.0
+    assert not ts.last() and np.linalg.norm(ts.observation[3:6]) * peg_env.FORCE_SCALE_N > 5.0
     np.testing.assert_array_equal(env.reset().observation[3:], 0.0)
 
 
@@ -135,7 +135,7 @@ def test_pressing_above_10_n_costs_0_1_per_step(task):
     seen = []
     for _ in range(12):
         ts = env.step(pressing(env))
-        seen.append((ts.reward, np.linalg.norm(ts.observation[3:6]) * tsk.FORCE_SCALE_N))
+        seen.append((ts.reward, np.linalg.norm(ts.observation[3:6]) * peg_env.FORCE_SCALE_N))
     assert any(f > 10 for _, f in seen) and any(f < 10 for _, f in seen)
     assert all(r == pytest.approx(-0.1 if f > 10 else 0.0) for r, f in seen)
 
@@ -147,7 +147,7 @@ def test_leaving_the_allowed_distance_costs_5_and_ends_the_episode(task):
         ts = env.step(np.array([0.0, 0.0, 1.0]))   # straight up, 2.5 mm a step
         if ts.last():
             break
-    tip = ts.observation[:3] * tsk.POSITION_SCALE_M
+    tip = ts.observation[:3] * peg_env.POSITION_SCALE_M
     assert ts.discount == 0.0 and ts.reward == pytest.approx(-5.0) and steps < 40
     assert np.linalg.norm(tip) > 0.08 and env.safety_stops == 0
 

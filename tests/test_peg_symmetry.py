@@ -16,7 +16,7 @@ from symrl.errors import SymmetryError
 from symrl.groups import load_group
 from symrl.reps import representation
 from symrl.tasks.peg_in_hole import PegInHoleConfig, ShapeConfig, make_task
-from symrl.tasks.peg_in_hole import task as tsk
+from symrl.tasks.peg_in_hole import env as peg_env
 from symrl.tasks.peg_in_hole.symmetry import transform_physics_state
 from symrl.testing import assert_task_symmetry
 
@@ -76,7 +76,7 @@ def _trajectory(task, seed: int, min_force_n: float = 2.0):
     (the expert often inserts without touching)."""
     for trial in range(seed, seed + 30):
         env, out = _expert_episode(task, trial)
-        forces = [np.linalg.norm(o[3:6]) * tsk.FORCE_SCALE_N for _, _, o, _ in out]
+        forces = [np.linalg.norm(o[3:6]) * peg_env.FORCE_SCALE_N for _, _, o, _ in out]
         if max(forces) > min_force_n:
             return env, out
     raise AssertionError("no contact-rich expert episode in 30 seeds")
@@ -108,7 +108,7 @@ def _step_from(env, state: np.ndarray, g: np.ndarray, action: np.ndarray) -> np.
     env.task.before_step(action, physics)
     physics.step(env._n_sub_steps)
     env.task.after_step(physics)
-    return tsk.pomdp_observation(physics)
+    return peg_env.pomdp_observation(physics)
 
 
 @pytest.mark.parametrize("name", list(PARTS))
@@ -119,7 +119,7 @@ def test_one_step_equivariance_along_contact_rich_trajectory(tasks, name):
     rho_act = representation(task.action_layout, group)
     env, traj = _trajectory(task, seed=3)
     contacts = np.array([n for *_, n in traj])
-    forces = np.array([np.linalg.norm(o[3:6]) * tsk.FORCE_SCALE_N for _, _, o, _ in traj])
+    forces = np.array([np.linalg.norm(o[3:6]) * peg_env.FORCE_SCALE_N for _, _, o, _ in traj])
     assert (contacts == 0).any() and (contacts > 0).any() and forces.max() > 1.0, \
         "the trajectory must include free motion and contact"
     worst = np.zeros(group.order)
@@ -167,7 +167,7 @@ def test_one_step_equivariance_under_heavy_pressing(tasks, name):
         mujoco.mj_getState(m, d, state, spec)
         ts = env.step(action)
         next_obs = ts.observation.copy()
-        peak = max(peak, np.linalg.norm(next_obs[3:6]) * tsk.FORCE_SCALE_N)
+        peak = max(peak, np.linalg.norm(next_obs[3:6]) * peg_env.FORCE_SCALE_N)
         if t >= 15 and t % 3 == 0:
             for i in range(group.order):
                 got = _step_from(env, state, group.matrices[i], rho_act[i] @ action)

@@ -15,7 +15,7 @@ from symrl.tasks.peg_in_hole import PegInHoleHardwareConfig, make_hardware_task
 from symrl.tasks.peg_in_hole.backend import RobotBackend
 from symrl.tasks.peg_in_hole.mujoco_backend import MujocoBackend
 from symrl.tasks.peg_in_hole.safety import SafetyFault, SafetyLimits
-from symrl.tasks.peg_in_hole import task as tsk
+from symrl.tasks.peg_in_hole import env as peg_env
 
 START = np.array([0.03, -0.02, 0.002])
 
@@ -28,7 +28,7 @@ def task():
 @pytest.fixture
 def backend(task):
     """A simulated backend whose emergency stops are recorded, in order with the faults."""
-    robot = MujocoBackend(tsk.make_physics(task.mjcf_model), SafetyLimits(), 50, 50.0)
+    robot = MujocoBackend(peg_env.make_physics(task.mjcf_model), SafetyLimits(), 50, 50.0)
     robot.events = []
     stop = robot.emergency_stop
 
@@ -99,7 +99,7 @@ def test_a_too_large_step_is_refused_before_moving(backend, delta, limit, text):
     ([0.0, 0.0, 1.0], 12, "workspace_z_m", "is outside [-50.0, 100.0] mm"),
 ])
 def test_leaving_the_workspace_is_refused_before_moving(task, direction, steps, limit, text):
-    robot = MujocoBackend(tsk.make_physics(task.mjcf_model), SafetyLimits(), 50, 50.0)
+    robot = MujocoBackend(peg_env.make_physics(task.mjcf_model), SafetyLimits(), 50, 50.0)
     robot.reset(START)
     pattern = f"^safety limit {limit}: a target .*{re.escape(text)}; motion stopped$"
     with pytest.raises(SafetyFault, match=pattern):
@@ -110,7 +110,7 @@ def test_leaving_the_workspace_is_refused_before_moving(task, direction, steps, 
 
 def test_the_workspace_floor_is_a_limit_too(task):
     limits = SafetyLimits(workspace_z_m=(-0.004, 0.1), max_force_n=500.0)
-    robot = MujocoBackend(tsk.make_physics(task.mjcf_model), limits, 50, 50.0)
+    robot = MujocoBackend(peg_env.make_physics(task.mjcf_model), limits, 50, 50.0)
     robot.reset(START)
     with pytest.raises(SafetyFault, match=r"workspace_z_m: a target at z = -5\.5 mm is outside "
                                           r"\[-4\.0, 100\.0\] mm"):

@@ -9,7 +9,7 @@ from symrl.registry import register_task  # noqa: E402
 from symrl.tasks.peg_in_hole.config import (PARTS, PegInHoleConfig, PegInHoleHardwareConfig,  # noqa: E402
                                              ShapeConfig)
 from symrl.tasks.peg_in_hole.hardware_task import PegInHoleHardwareTask, make_hardware_task  # noqa: E402
-from symrl.tasks.peg_in_hole.plugin import PegInHoleTask, make_task  # noqa: E402
+from symrl.tasks.peg_in_hole.task import PegInHoleTask, make_task  # noqa: E402
 from symrl.tasks.peg_in_hole.symmetry import transform_physics_state  # noqa: E402
 
 register_task("peg_in_hole", PegInHoleConfig, make_task,

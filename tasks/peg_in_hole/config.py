@@ -95,7 +95,7 @@ PARTS: dict[str, ShapeConfig] = {
 
 @dataclass(frozen=True)
 class PegInHoleConfig:
-    """Peg-in-hole with a soft wrist; the interface is documented in `task.py`, the model in `model.py`."""
+    """Peg-in-hole with a soft wrist; the interface is documented in `env.py`, the model in `model.py`."""
 
     part: PartName = "square"
     shape: ShapeConfig | None = None

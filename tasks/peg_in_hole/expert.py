@@ -13,7 +13,7 @@ from __future__ import annotations
 import dm_env
 import numpy as np
 
-from symrl.tasks.peg_in_hole import task as tsk
+from symrl.tasks.peg_in_hole import env as peg_env
 
 PRESS_FORCE_N = 1.0           # target contact force while sliding (light: friction tilts the peg)
 LEAD_M = 0.01                 # while sliding the flange leads the peg end by at most this
@@ -36,11 +36,11 @@ class ScriptedExpert:
     """
 
     def __init__(self, rng: np.random.Generator, hole_radius_m: float, style: str = "human",
-                 step_m: tuple[float, float, float] = (tsk.ACTION_STEP_M,) * 3) -> None:
+                 step_m: tuple[float, float, float] = (peg_env.ACTION_STEP_M,) * 3) -> None:
         self._rng = rng
         self._hole_radius = hole_radius_m
         self._fast = style == "fast"
-        self._gain = tsk.ACTION_STEP_M / np.asarray(step_m, dtype=np.float64)
+        self._gain = peg_env.ACTION_STEP_M / np.asarray(step_m, dtype=np.float64)
         self._phase = "approach"
         self._last_time = np.inf   # simulated time of the last call: it goes back on a reset
 
@@ -76,14 +76,14 @@ class ScriptedExpert:
             self._phase = "slide"   # pressing on the rim: back off, slide on, try again
             return np.clip(np.array([0.0, 0.0, 0.3]) * self._gain, -1.0, 1.0)
         if self._phase == "approach":
-            a_xy = (self._touch - end[:2]) / tsk.ACTION_STEP_M
-            a_z = (-0.005 - end[2]) / tsk.ACTION_STEP_M
+            a_xy = (self._touch - end[:2]) / peg_env.ACTION_STEP_M
+            a_z = (-0.005 - end[2]) / peg_env.ACTION_STEP_M
             a = np.array([*_cap(a_xy, self._v_down), np.clip(a_z, -self._v_down, self._v_down)])
         elif self._phase == "slide":
             # Lead towards the hole, aiming a little past its centre so the peg keeps moving.
             to_hole = -end[:2] / max(float(np.linalg.norm(end[:2])), 1e-9)
             lead = min(LEAD_M, float(np.linalg.norm(end[:2])) + OVERSHOOT_M)
-            a_xy = _cap((end[:2] + to_hole * lead - target[:2]) / tsk.ACTION_STEP_M, self._v_slide)
+            a_xy = _cap((end[:2] + to_hole * lead - target[:2]) / peg_env.ACTION_STEP_M, self._v_slide)
             a_z = np.clip(-0.03 * (force[2] + PRESS_FORCE_N), -0.2, 0.2)
             if np.linalg.norm(target[:2] - end[:2]) > 0.9 * lead:
                 a_z = 0.05   # stuck by friction, the peg bending: press less until it slides
@@ -92,7 +92,7 @@ class ScriptedExpert:
             # Before it drops: flange a little past the axis so the peg end swings onto it;
             # then keep the flange over the hole (an upright peg).
             desired = -_cap(end[:2], OVERSHOOT_M) if end[2] > -DROPPED_M else np.zeros(2)
-            a_xy = _cap((desired - target[:2]) / tsk.ACTION_STEP_M, 0.3)
+            a_xy = _cap((desired - target[:2]) / peg_env.ACTION_STEP_M, 0.3)
             a_z = 0.3 if force[2] < -JAM_FORCE_N else -self._v_insert
             a = np.array([*a_xy, a_z])
         a = a * self._gain + self._rng.normal(0.0, ACTION_NOISE, 3) * (not self._fast)

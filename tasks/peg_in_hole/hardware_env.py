@@ -1,6 +1,6 @@
 """The hardware-profile POMDP: a dm_env.Environment that meets the world only through a backend.
 
-Observation, action and their layouts are the default task's (`task.py`), with per-axis action
+Observation, action and their layouts are the default env's (`env.py`), with per-axis action
 steps.  Reward and termination (PegInHoleHardwareConfig says why each) use only what a robot
 measures: the tip position and the filtered, tared F/T wrench.  Every quantity they use is
 invariant under planar orthogonal maps (a distance from the hole axis or centre, a depth, a
@@ -19,7 +19,7 @@ import numpy as np
 from dm_control.rl import control
 from dm_env import specs
 
-from symrl.tasks.peg_in_hole import solidity, task as tsk
+from symrl.tasks.peg_in_hole import env as peg_env, solidity
 from symrl.tasks.peg_in_hole.backend import RobotBackend
 from symrl.tasks.peg_in_hole.config import PegInHoleHardwareConfig
 from symrl.tasks.peg_in_hole.safety import SafetyFault
@@ -44,14 +44,14 @@ class HardwareEnv(dm_env.Environment):
         self._step_m = np.array([config.step_xy_m, config.step_xy_m, config.step_z_m])
         self._steps = 0
         self._needs_reset = True
-        self.last_observation = np.zeros(tsk.OBS_DIM)
+        self.last_observation = np.zeros(peg_env.OBS_DIM)
         self.diverged = False
         self.divergences = 0
         self.safety_stops = 0
         self.last_fault: str | None = None
 
     @property
-    def physics(self) -> tsk.Physics:
+    def physics(self) -> peg_env.Physics:
         """The simulated backend's physics (privileged: the expert, tests, rendering)."""
         return self.backend.physics
 
@@ -59,18 +59,18 @@ class HardwareEnv(dm_env.Environment):
         """The privileged state on a simulated backend; empty on a robot, which has none, so
         that a teleoperated episode records the same fields there (symrl.episodes)."""
         physics = getattr(self.backend, "physics", None)
-        return np.zeros(0) if physics is None else tsk.state_observation(physics)
+        return np.zeros(0) if physics is None else peg_env.state_observation(physics)
 
     def action_spec(self) -> specs.BoundedArray:
-        return specs.BoundedArray((tsk.ACTION_DIM,), np.float64, -1.0, 1.0, name="delta")
+        return specs.BoundedArray((peg_env.ACTION_DIM,), np.float64, -1.0, 1.0, name="delta")
 
     def observation_spec(self) -> specs.Array:
-        dim = tsk.OBS_DIM if self._observation == "pomdp" else tsk.STATE_DIM
+        dim = peg_env.OBS_DIM if self._observation == "pomdp" else peg_env.STATE_DIM
         return specs.Array((dim,), np.float64, name=self._observation)
 
     def reset(self) -> dm_env.TimeStep:
         config = self._config
-        self.backend.reset(tsk.random_start(self.random, config.start_radius_m, config.start_height_m))
+        self.backend.reset(peg_env.random_start(self.random, config.start_radius_m, config.start_height_m))
         self._steps, self._needs_reset, self.diverged, self.impossible = 0, False, False, None
         return dm_env.restart(self._observe(*self._read()))
 
@@ -81,7 +81,7 @@ class HardwareEnv(dm_env.Environment):
         self._steps += 1
         try:
             # The protocol's steps: step_xy_m in the plane (a disk: rotation invariant), step_z_m.
-            self.backend.move_tip(tsk.effective_action(action, "disk") * self._step_m)
+            self.backend.move_tip(peg_env.effective_action(action, "disk") * self._step_m)
         except SafetyFault as fault:
             self.safety_stops += 1
             self.last_fault = str(fault)
@@ -97,7 +97,7 @@ class HardwareEnv(dm_env.Environment):
         tip, force, torque = self._read()
         observation = self._observe(tip, force, torque)
         pressing = float(np.linalg.norm(force)) > config.force_threshold_n
-        inserted = not pressing and tsk.in_hole(tip, config.insertion_depth_m, self._hole_inradius)
+        inserted = not pressing and peg_env.in_hole(tip, config.insertion_depth_m, self._hole_inradius)
         outside = float(np.linalg.norm(tip)) > config.allowed_distance_m
         reward = (float(inserted) - config.force_penalty * pressing
                   - config.out_of_bounds_penalty * outside)
@@ -127,9 +127,9 @@ class HardwareEnv(dm_env.Environment):
 
     def _observe(self, tip: np.ndarray, force: np.ndarray, torque: np.ndarray) -> np.ndarray:
         if self._observation == "state":
-            observation = tsk.state_observation(self.physics)
+            observation = peg_env.state_observation(self.physics)
         else:
-            observation = tsk.scaled_observation(tip, force, torque)
+            observation = peg_env.scaled_observation(tip, force, torque)
         if np.all(np.isfinite(observation)):
             self.last_observation = observation
         return observation

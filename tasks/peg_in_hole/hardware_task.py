@@ -16,12 +16,12 @@ import dm_env
 import numpy as np
 
 from symrl.errors import SpecError
-from symrl.tasks.peg_in_hole import ft_filter, model as mdl, task as tsk, ur_backend
+from symrl.tasks.peg_in_hole import env as peg_env, ft_filter, model as mdl, ur_backend
 from symrl.tasks.peg_in_hole.config import PegInHoleHardwareConfig
 from symrl.tasks.peg_in_hole.expert import ScriptedExpert
 from symrl.tasks.peg_in_hole.hardware_env import HardwareEnv
 from symrl.tasks.peg_in_hole.mujoco_backend import MujocoBackend
-from symrl.tasks.peg_in_hole.plugin import PegInHoleTask, check_observation
+from symrl.tasks.peg_in_hole.task import PegInHoleTask, check_observation
 
 
 class PegInHoleHardwareTask(PegInHoleTask):
@@ -45,7 +45,7 @@ class PegInHoleHardwareTask(PegInHoleTask):
                 ur_backend.load_calibration(config.calibration), config.safety, config.n_substeps,
                 1.0 / mdl.TIMESTEP_S, config.ft_cutoff_hz)
         else:
-            backend = MujocoBackend(tsk.make_physics(self.mjcf_model), config.safety,
+            backend = MujocoBackend(peg_env.make_physics(self.mjcf_model), config.safety,
                                     config.n_substeps, config.ft_cutoff_hz, config.ft_sensor,
                                     config.tare)
         return HardwareEnv(backend, config, self.geometry.hole.inradius,

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from symrl.tasks.peg_in_hole import ft_filter, model as mdl, task as tsk
+from symrl.tasks.peg_in_hole import env as peg_env, ft_filter, model as mdl
 from symrl.tasks.peg_in_hole.safety import SafetyGuard, SafetyLimits
 
 
@@ -25,7 +25,7 @@ class MujocoBackend:
     sensor: a key of SENSOR_SITES; tare: zero the reading at each reset, as the robot does.
     """
 
-    def __init__(self, physics: tsk.Physics, limits: SafetyLimits, n_substeps: int,
+    def __init__(self, physics: peg_env.Physics, limits: SafetyLimits, n_substeps: int,
                  cutoff_hz: float, sensor: str = "before_wrist", tare: bool = True) -> None:
         self.physics = physics
         self.guard = SafetyGuard(limits, self.emergency_stop)
@@ -41,7 +41,7 @@ class MujocoBackend:
 
     def reset(self, tip_m: np.ndarray) -> None:
         self.guard.check_target(tip_m)
-        tsk.place_arm(self.physics, tip_m)
+        peg_env.place_arm(self.physics, tip_m)
         self._filter.start(self._sensor_wrench(), self._tare)
         self.guard.rearm()
 

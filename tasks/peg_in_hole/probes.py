@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from symrl.tasks.peg_in_hole import task as tsk, variants
+from symrl.tasks.peg_in_hole import env as tsk, variants
 
 PROBE_HEIGHT_M = 0.1     # the arm tip over the plate's centre, far from any contact
 SETTLE_STEPS, PUSH_STEPS = 10, 20

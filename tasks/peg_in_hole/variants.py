@@ -1,7 +1,7 @@
 """The dynamics variants as data: one frozen record each (docs/task-variants.md).
 
 `PegInHoleConfig.variant` looks the record up once, from `dynamics`; the model (`model.py`) and
-the task (`task.py`) read its fields, never the variant's name.  A new variant is one record
+the environment (`env.py`) read its fields, never the variant's name.  A new variant is one record
 here, the name in `config.Dynamics`, and a test of what it models (tests/test_peg_dynamics.py).
 """
 
