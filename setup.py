@@ -29,7 +29,7 @@ setup(
     version="0.1.0",
     description="Symmetry-aware reinforcement learning for symmetric POMDPs",
     python_requires=">=3.11",
-    packages=["symrl"] + packages,
+    packages=find_packages(include=["symrl", "symrl.*"]) + packages,
     package_dir={"symrl": "symrl", **package_dir},
     package_data={"symrl.group_files": ["*.yaml"], "symrl.spec_files": ["*.yaml"]},
     install_requires=[

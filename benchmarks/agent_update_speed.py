@@ -22,8 +22,8 @@ from typing import Callable
 import jax
 import numpy as np
 import report
-from symrl.cores import pin_to_one_core
-from symrl.hugepages import reexec_with_huge_pages
+from symrl.machine.cores import pin_to_one_core
+from symrl.machine.hugepages import reexec_with_huge_pages
 
 from symrl import profiles as symrl_profiles
 from symrl.api import Batch, Spaces

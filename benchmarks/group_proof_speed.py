@@ -28,7 +28,7 @@ import report
 import sympy as sp
 
 from symrl.check import prove_symmetry
-from symrl.cores import pin_to_one_core
+from symrl.machine.cores import pin_to_one_core
 from symrl.groups import FiniteGroup, load_group
 from symrl.spec import Spec, build_task, load_spec, shipped_spec_dir
 

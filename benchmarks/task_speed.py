@@ -18,7 +18,7 @@ import mujoco
 import numpy as np
 import report
 
-from symrl.cores import pin_to_one_core
+from symrl.machine.cores import pin_to_one_core
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import env as tsk
 from symrl.tasks.peg_in_hole.model import TIMESTEP_S

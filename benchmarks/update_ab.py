@@ -27,8 +27,8 @@ import numpy as np
 import agent_update_speed as aus
 import report
 from symrl.agents import learner, networks, rsac, rsac_equi, sac
-from symrl.cores import pin_to_one_core
-from symrl.hugepages import reexec_with_huge_pages
+from symrl.machine.cores import pin_to_one_core
+from symrl.machine.hugepages import reexec_with_huge_pages
 
 REPO = Path(__file__).resolve().parents[1]
 SWAPPED = (networks, learner)          # the modules a revision brings

@@ -25,8 +25,8 @@ import optax
 
 import agent_update_speed as aus
 import report
-from symrl.cores import pin_to_one_core
-from symrl.hugepages import reexec_with_huge_pages
+from symrl.machine.cores import pin_to_one_core
+from symrl.machine.hugepages import reexec_with_huge_pages
 from symrl.agents import sac_losses as L
 
 

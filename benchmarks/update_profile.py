@@ -112,8 +112,8 @@ def main() -> None:
     parser.add_argument("--loops", type=int, default=0, metavar="N",
                         help="also the N costliest ops inside each scan's body, per scan")
     args = parser.parse_args()
-    from symrl.cores import pin_to_one_core
-    from symrl.hugepages import reexec_with_huge_pages
+    from symrl.machine.cores import pin_to_one_core
+    from symrl.machine.hugepages import reexec_with_huge_pages
     reexec_with_huge_pages()
     pin_to_one_core()
     dump = Path(tempfile.mkdtemp())

@@ -32,8 +32,8 @@ from pathlib import Path  # noqa: E402
 
 import agent_update_speed  # noqa: E402
 import report  # noqa: E402
-from symrl.cores import pin_to_one_core  # noqa: E402
-from symrl.hugepages import TUNABLE, reexec_with_huge_pages  # noqa: E402
+from symrl.machine.cores import pin_to_one_core  # noqa: E402
+from symrl.machine.hugepages import TUNABLE, reexec_with_huge_pages  # noqa: E402
 
 # symrl agent -> the reference harness's name for the same algorithm
 PAIRS = {"rsac": "normal", "rsac_aug_aux": "aug-aux"}

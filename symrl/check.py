@@ -10,9 +10,9 @@ from typing import Any
 import sympy as sp
 
 from symrl.api import Spaces, Task
-from symrl.cpu_limit import cpu_limit
-from symrl.groups import FiniteGroup, shipped_group_names
 from symrl.errors import SymmetryError, SymrlError
+from symrl.groups import FiniteGroup, shipped_group_names
+from symrl.machine.cpu_limit import cpu_limit
 from symrl.reps import is_homomorphism
 from symrl.spec import Spec, build_task
 

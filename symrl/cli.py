@@ -12,8 +12,8 @@ from typing import Callable, Sequence
 import sympy as sp
 
 from symrl.errors import SymrlError
-from symrl.compile_cache import enable_compile_cache
-from symrl.hugepages import reexec_with_huge_pages
+from symrl.machine.compile_cache import enable_compile_cache
+from symrl.machine.hugepages import reexec_with_huge_pages
 
 EXIT_USER_ERROR = 2
 

@@ -31,9 +31,9 @@ import numpy as np
 import sympy as sp
 import yaml
 
-from symrl.cpu_limit import cpu_limit
 from symrl.errors import GroupError
 from symrl.exact import ExpressionError, parse_exact
+from symrl.machine.cpu_limit import cpu_limit
 from symrl.naming import closest
 
 MAX_ORDER = 1024

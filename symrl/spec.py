@@ -17,10 +17,10 @@ from typing import Any, Sequence
 import yaml
 
 from symrl import registry
-from symrl.cpu_limit import cpu_limit
 from symrl.config import build, to_plain
 from symrl.errors import GroupError, SpecError
 from symrl.groups import FiniteGroup, group_from_mapping, load_group
+from symrl.machine.cpu_limit import cpu_limit
 from symrl.naming import closest
 from symrl.profiles import PROFILES, Cap
 

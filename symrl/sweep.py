@@ -14,9 +14,9 @@ from dataclasses import dataclass, replace
 from typing import Any, Sequence
 
 from symrl.check import prove_symmetry
-from symrl.compile_cache import CACHE_ENV
-from symrl.cores import pin_worker, share_queue
 from symrl.errors import SpecError
+from symrl.machine.compile_cache import CACHE_ENV
+from symrl.machine.cores import pin_worker, share_queue
 from symrl.spec import Spec, build_task, load_spec
 
 
@@ -80,8 +80,8 @@ def run_job(job: Job) -> dict[str, Any]:
 
 
 def run_local(grid: Sequence[Job], workers: int) -> list[dict[str, Any]]:
-    """Each worker process on a share of the CPUs of its own (symrl/cores.py): XLA would spread
-    every run over all of them, and the runs would contend for each core."""
+    """Each worker process on a share of the CPUs of its own (symrl/machine/cores.py): XLA would
+    spread every run over all of them, and the runs would contend for each core."""
     context = multiprocessing.get_context("spawn")  # JAX and MuJoCo do not survive fork
     with futures.ProcessPoolExecutor(max_workers=workers, mp_context=context,
                                      initializer=pin_worker,

@@ -2,14 +2,14 @@
 line sets it through the environment, which in-process tests import too late to read): the many
 tests that train the same tiny agent on the same task compile its programs once per session,
 and both xdist workers share them.  Each xdist worker also runs on CPUs of its own
-(symrl/cores.py): unpinned, every worker's XLA thread pool, and those of the `symrl` processes
-the tests start, would spread over all of them."""
+(symrl/machine/cores.py): unpinned, every worker's XLA thread pool, and those of the `symrl`
+processes the tests start, would spread over all of them."""
 
 import os
 
 import jax
 
-from symrl.cores import confine, core_shares
+from symrl.machine.cores import confine, core_shares
 
 MAX_BYTES = 512 * 2 ** 20   # about 14 MB a session: the oldest entries go as code changes pile up
 

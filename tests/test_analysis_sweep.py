@@ -11,8 +11,8 @@ import fake_plugins  # noqa: F401  (registers the test-only plugins)
 from symrl import rundir
 from symrl.analysis import curves, expand_run_dirs, panels, plot, seed_table, table
 from symrl.cli import main
-from symrl.compile_cache import enable_compile_cache
 from symrl.errors import SpecError
+from symrl.machine.compile_cache import enable_compile_cache
 from symrl.sweep import jobs, parse_seeds, run_local, run_ray
 
 TESTS = Path(__file__).parent

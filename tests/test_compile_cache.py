@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from symrl.compile_cache import default_dir, enable_compile_cache
+from symrl.machine.compile_cache import default_dir, enable_compile_cache
 
 
 def test_default_folder_follows_the_cache_conventions(tmp_path):

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from symrl import cores
+from symrl.machine import cores
 
 pytestmark = pytest.mark.skipif(not hasattr(os, "sched_setaffinity"), reason="no CPU affinity")
 
@@ -25,7 +25,7 @@ def test_the_cpus_are_dealt_out_in_disjoint_shares(monkeypatch, workers, shares)
 
 
 def test_a_pinned_process_and_the_threads_it_starts_stay_on_one_cpu():
-    script = ("import os, threading; from symrl.cores import pin_to_one_core\n"
+    script = ("import os, threading; from symrl.machine.cores import pin_to_one_core\n"
               "core = pin_to_one_core(); seen = []\n"
               "t = threading.Thread(target=lambda: seen.append(os.sched_getaffinity(0))); t.start(); t.join()\n"
               "print(core, sorted(seen[0]), sorted(os.sched_getaffinity(0)))")

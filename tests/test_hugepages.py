@@ -1,6 +1,6 @@
 """The restart that asks glibc for transparent huge pages: when it happens, and what it sets."""
 
-from symrl import hugepages
+from symrl.machine import hugepages
 
 
 def test_adds_the_tunable_to_what_the_user_set():
