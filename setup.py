@@ -33,7 +33,7 @@ setup(
     package_dir={"symrl": "symrl", **package_dir},
     package_data={"symrl.group_files": ["*.yaml"], "symrl.spec_files": ["*.yaml"]},
     install_requires=[
-        "jax[cpu]>=0.10,<0.11",
+        "jax[cpu]>=0.10,<0.12",
         "dm-haiku>=0.0.17",
         "optax>=0.2.8",
         "distrax>=0.1.9",
