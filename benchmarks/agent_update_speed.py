@@ -138,7 +138,7 @@ def main() -> None:
     parser.add_argument("--interleave", type=int, metavar="ROUNDS",
                         help="alternate the agents for ROUNDS rounds (one profile)")
     parser.add_argument("--all-cores", action="store_true", help="let XLA run ops on every CPU "
-                        "(by default the process stays on one: symrl/cores.py)")
+                        "(by default the process stays on one: symrl/machine/cores.py)")
     parser.add_argument("--seeds", default="1", help="with --interleave: numbers of seeds to vmap "
                         "one update over, e.g. 1,2,4 (does one process for several seeds pay?)")
     args = parser.parse_args()

@@ -33,6 +33,7 @@ import variant_properties as props
 from memoryless_baseline import REFERENCE, SHAPES, config_for, scaled
 from memoryless_controller import Controller
 
+from symrl.episodes import ended_in_success
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole.variants import AUTHORS_ARM_XY, second_order
 
@@ -90,7 +91,7 @@ def successes(config: PegInHoleConfig, setting: Setting, gain: float, n: int, se
         ts = env.reset()
         while not ts.last():
             ts = env.step(controller(ts.observation))
-        wins += int(ts.discount == 0.0 and ts.reward > 0.5)
+        wins += int(ended_in_success(ts))
     return wins
 
 

@@ -12,6 +12,7 @@ import time
 import numpy as np
 import report
 
+from symrl.episodes import ended_in_success
 from symrl.tasks.peg_in_hole import PegInHoleConfig, ShapeConfig, make_task
 
 CROSS = ((0.008, 0.024), (-0.008, 0.024), (-0.008, 0.008), (-0.024, 0.008), (-0.024, -0.008),
@@ -39,7 +40,7 @@ def measure(config: PegInHoleConfig, n: int) -> tuple[int, list[int], int, float
         while not ts.last():
             ts = env.step(policy(env))
             steps += 1
-        successes += int(ts.discount == 0.0 and ts.reward > 0.5)
+        successes += int(ended_in_success(ts))
         diverged += int(env.diverged)
         lengths.append(steps)
     return successes, lengths, diverged, time.perf_counter() - t0

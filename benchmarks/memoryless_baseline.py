@@ -31,6 +31,7 @@ import report
 import variant_properties as props
 from memoryless_controller import VARIANTS, Controller
 
+from symrl.episodes import ended_in_success
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import env as tsk
 
@@ -76,7 +77,7 @@ def run_episodes(config: PegInHoleConfig, controller: Controller, n: int, seed0:
             force = float(np.linalg.norm(ts.observation[3:6])) * tsk.FORCE_SCALE_N
             peak, steps = max(peak, force), steps + 1
             out.contact_steps += force > CONTACT_N
-        out.successes += int(ts.discount == 0.0 and ts.reward > 0.5)
+        out.successes += int(ended_in_success(ts))
         out.lengths.append(steps)
         out.peak_force.append(peak)
         out.touched += peak > CONTACT_N

@@ -8,10 +8,10 @@ installs the authors' agent and times its update (the sittings before 2026-12-24
 default path outside the repository).  Each round times the reference (`run.sh --threads 1`:
 RSAC and RSAC-Aug-Aux, 32 × 200-step episodes, FxyR4) and then symrl's paper-profile RSAC, RSAC-Aug-Aux and RSAC-Equi
 (benchmarks/agent_update_speed.py), both on the same one CPU: XLA's one-thread flags alone
-left symrl's update on two cores of a 2-core VM (symrl/cores.py).  Rounds alternate the two,
+left symrl's update on two cores of a 2-core VM (symrl/machine/cores.py).  Rounds alternate the two,
 so a change in the machine's load shows up as a difference between rounds, not as a difference
 between the tools.
-symrl runs as `symrl run` does, with malloc asking for huge pages (symrl/hugepages.py); the
+symrl runs as `symrl run` does, with malloc asking for huge pages (symrl/machine/hugepages.py); the
 reference is timed both as it ships and with the same setting, so the ratio to either is shown.
 The sitting goes in as a new section above the older ones of `--out`, which it keeps.
 """
@@ -89,7 +89,7 @@ def main() -> None:
                      f"{ours[EQUI] / huge[PAIRS['rsac']]:.2f} of reference RSAC |")
         print("\n".join(lines[-3:]), flush=True)
     header = [f"Measured {datetime.date.today()} on {platform.machine()} ({report.cpu_model()}), "
-              f"{os.cpu_count()} cores, both on CPU {core} alone (symrl/cores.py; the reference with "
+              f"{os.cpu_count()} cores, both on CPU {core} alone (symrl/machine/cores.py; the reference with "
               "torch.set_num_threads(1)). Median of "
               f"{args.iters} updates after warm-up; paper batch: 32 × 200-step episodes, FxyR4.",
               "", "    python benchmarks/update_speed_vs_reference.py "

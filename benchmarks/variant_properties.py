@@ -11,6 +11,7 @@ import argparse
 import numpy as np
 
 from memoryless_controller import VARIANTS, Controller
+from symrl.episodes import ended_in_success
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import env as tsk
 from symrl.tasks.peg_in_hole.probes import push_peg_end
@@ -63,7 +64,7 @@ def expert(config: PegInHoleConfig, n: int) -> tuple[int, list[int]]:
         ts, steps = env.reset(), 0
         while not ts.last():
             ts, steps = env.step(policy(env)), steps + 1
-        successes += int(ts.discount == 0.0 and ts.reward > 0.5)
+        successes += int(ended_in_success(ts))
         lengths.append(steps)
     return successes, lengths
 

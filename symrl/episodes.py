@@ -54,6 +54,11 @@ def succeeded(rewards: np.ndarray, discounts: np.ndarray) -> bool:
     return bool(len(rewards) and discounts[-1] == 0.0 and rewards[-1] > 0.0)
 
 
+def ended_in_success(last: dm_env.TimeStep) -> bool:
+    """`succeeded` for a loop that keeps only the episode's last timestep."""
+    return succeeded(np.array([last.reward]), np.array([last.discount]))
+
+
 @dataclass(frozen=True)
 class Recording:
     """One recorded episode (module docstring); `impossible` is what the env said its physics
