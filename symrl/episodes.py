@@ -24,7 +24,7 @@ from dm_control.rl.control import PhysicsError
 from symrl import atomic_file
 from symrl.buffer import Episode
 from symrl.errors import DataError
-from symrl.timing import Stopwatch
+from symrl.machine.timing import Stopwatch
 
 FIELDS = ("obs", "state", "actions", "rewards", "discounts", "expert")
 

@@ -33,7 +33,7 @@ from symrl.groups import load_group
 from symrl.reps import Layout
 from symrl.runlog import RunLogger, next_phase1_line
 from symrl.spec import Spec, build_task
-from symrl.timing import Stopwatch
+from symrl.machine.timing import Stopwatch
 
 TRIVIAL_GROUP = "trivial"
 
@@ -135,7 +135,7 @@ class Counters:
     next_eval: int = 0
     next_checkpoint: int = 0
     history: list = field(default_factory=list)
-    time_split: dict = field(default_factory=dict)     # wall seconds per part (symrl.timing)
+    time_split: dict = field(default_factory=dict)     # wall seconds per part (symrl.machine.timing)
 
 
 class Runner:
