@@ -8,7 +8,9 @@ known and deliberate, because symrl keeps the task exactly symmetric:
   9.7 rad/s, ζ 0.28 along y, docs/task-variants.md), symrl's planar servo takes one fit for both;
 - the wrist: theirs is stiffer sideways and anisotropic (11-14 mm/N along x, 4-7 along y,
   docs/reference-simulator.md §5), symrl's bends as the tendons' linear estimate does.
-A third may matter: the reference's outer plates are a 104 mm triangle, 126 mm squares (square,
+Two more were changed when the solid cell landed, and are measured here too: the plates'
+condim (6, torsional and rolling friction, on the triangle's, hexagon's and round's, as the
+reference's; put back to 3 here), and the reference's outer plates are a 104 mm triangle, 126 mm squares (square,
 round) and 63 mm disks (pentagon, hexagon), where symrl's is a 90 mm disk.  Two disks bracket
 each outline: its inscribed circle and its circumscribed one.
 Each is put back alone, on the `authors` variant, by editing the compiled model (the arm) or a
@@ -50,6 +52,7 @@ class Setting:
     arm_y: tuple[float, float] = AUTHORS_ARM_XY
     params: tuple[tuple[str, float], ...] = ()
     plate_radius_m: tuple[tuple[str, float], ...] = ()   # per shape; others keep the default
+    plate_condim: int | None = None                      # None: the contact model's
 
     def config(self, shape: str) -> PegInHoleConfig:
         plate = dict(self.plate_radius_m)
@@ -65,6 +68,8 @@ SETTINGS = (
     Setting("a wrist 2.3× stiffer in bending (about their x compliance)",
             params=(("wrist_bend_nm_per_rad", 1.5),)),
     # docs/reference-simulator.md §3: the outer plates' outlines, inscribed and circumscribed
+    Setting("condim 3 on every plate (solid's is 6 on the triangle, hexagon and round)",
+            plate_condim=3),
     Setting("their outer plates, each as its inscribed disk",
             plate_radius_m=(("triangle", 0.052), ("square", 0.063), ("round", 0.063),
                             ("pentagon", 0.063), ("hexagon", 0.063))),
@@ -74,12 +79,17 @@ SETTINGS = (
 )
 
 
-def set_planar_servo(physics, arm_x: tuple[float, float], arm_y: tuple[float, float]) -> None:
-    """Give the flange's x and y position servos these (ω_n, ζ), in the compiled model."""
-    for i, fit in enumerate((arm_x, arm_y)):
+def apply(physics, setting: Setting) -> None:
+    """What a setting changes in the compiled model: the flange's x and y position servos get
+    its (ω_n, ζ), the plate's pieces its condim."""
+    for i, fit in enumerate((setting.arm_x, setting.arm_y)):
         kp, kv = second_order(*fit)
         physics.model.actuator_gainprm[i, 0] = kp
         physics.model.actuator_biasprm[i, 1:3] = (-kp, -kv)
+    if setting.plate_condim is not None:
+        for geom in range(physics.model.ngeom):
+            if physics.model.id2name(geom, "geom").startswith("plate_"):
+                physics.model.geom_condim[geom] = setting.plate_condim
 
 
 def successes(config: PegInHoleConfig, setting: Setting, gain: float, n: int, seed0: int = 1000) -> int:
@@ -87,7 +97,7 @@ def successes(config: PegInHoleConfig, setting: Setting, gain: float, n: int, se
     task, controller, wins = make_task(config), Controller(gain), 0
     for seed in range(seed0, seed0 + n):
         env = task.make_env(seed)
-        set_planar_servo(env.physics, setting.arm_x, setting.arm_y)
+        apply(env.physics, setting)
         ts = env.reset()
         while not ts.last():
             ts = env.step(controller(ts.observation))
