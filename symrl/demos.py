@@ -51,8 +51,9 @@ class DemoSummary:
                 f"length {self.mean_length:.1f} ± {self.std_length:.1f} steps")
 
 
-def generate_demos(task: Any, n: int, out_dir: str | Path, seed: int = 0) -> DemoSummary:
-    """Run the task's expert for n episodes (episode i: env seed and expert seed seed + i).
+def generate_demos(task: Any, n: int, out_dir: str | Path, seed: int = 0, start: int = 0) -> DemoSummary:
+    """Run the task's expert for n episodes, episodes start .. start + n - 1 (episode i: file
+    `episode_<i>.npz`, env seed and expert seed seed + i).
 
     Every episode is saved, successful or not, so the summary's success count is honest; the
     runner decides what to load.  Each file is written atomically, so a kill leaves whole
@@ -61,7 +62,7 @@ def generate_demos(task: Any, n: int, out_dir: str | Path, seed: int = 0) -> Dem
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     lengths, successes = [], 0
-    for i in range(n):
+    for i in range(start, start + n):
         env = task.make_env(seed + i, "pomdp")
         policy = task.expert(seed + i)
         if policy is None:
