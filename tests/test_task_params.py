@@ -44,7 +44,8 @@ def shape_keys() -> tuple[str, ...]:
 # task → setting → (its params, the keys walked from it); "defaults" walks every key.
 SETTINGS: dict[str, dict[str, tuple[dict, tuple[str, ...] | None]]] = {
     "peg_in_hole": {
-        "hidden_state": ({"hidden_state": True}, ("hole_error_m", "wrist_friction_nm")),
+        "hidden_state": ({"hidden_state": True}, ("hole_error_m", "wrist_friction_nm", "demonstrator")),
+        "searcher": ({"hidden_state": True, "demonstrator": "searcher"}, ("expert_style",)),
         "polygon": ({**CUSTOM, "shape": {"kind": "polygon"}}, shape_keys()),
         "circle": ({**CUSTOM, "shape": {"kind": "circle"}}, shape_keys()),
         "outline": ({**CUSTOM, "shape": {"kind": "outline", "vertices": RHOMBUS}}, ("shape.vertices",)),
@@ -68,11 +69,14 @@ REFUSED: dict[tuple[str, str], dict[str, str]] = {
         "shape": "needs part: custom",
         "hole_error_m": "acts only with hidden_state",
         "wrist_friction_nm": "acts only with hidden_state",
+        "demonstrator": "the searcher acts only with hidden_state",
     },
+    ("peg_in_hole", "searcher"): {"expert_style": "only the scripted expert reads it"},
     ("peg_in_hole_hardware", "defaults"): {
         "shape": "needs part: custom",
         "hole_error_m": "acts only with hidden_state",
         "wrist_friction_nm": "acts only with hidden_state",
+        "demonstrator": "the searcher acts only with hidden_state",
         "hidden_state": "not implemented on the hardware task: its reset puts the hole at the origin",
         "calibration": "only used with backend ur",
     },

@@ -109,6 +109,11 @@ class PegInHoleConfig:
     insertion_depth_m: float = field(default=0.03, metadata={"gt": 0.0})
     n_substeps: int = field(default=50, metadata={"min": 1, "max": 1000})
     expert_style: Literal["human", "fast"] = "human"
+    # Who records the demonstrations (`symrl demos`, phase 1): `expert`, the scripted expert,
+    # which reads the true hole (expert.py); `searcher`, which reads only the observation and
+    # searches the believed disk by feel (searcher.py), so its demonstrations show the search
+    # that the hidden-state variant needs.
+    demonstrator: Literal["expert", "searcher"] = "expert"
     # How the observation layout declares the F/T torque.  "pseudovector" is physically right;
     # "vector" transforms it like a polar vector, as the reference code does (wrong under
     # reflections), for the ablation that measures what that costs.
@@ -144,6 +149,13 @@ class PegInHoleConfig:
         if self.insertion_depth_m > self.hole_depth_m:
             raise SpecError(f"params.insertion_depth_m: {self.insertion_depth_m} m is deeper than the "
                             f"hole (hole_depth_m = {self.hole_depth_m} m); expected ≤ hole_depth_m")
+        if self.demonstrator == "searcher" and not self.hidden_state:
+            raise SpecError("params.demonstrator: 'searcher' acts only in the hidden-state "
+                            "variant (elsewhere the hole is where the robot believes it, which "
+                            "the expert may read); expected hidden_state: true, or 'expert'")
+        if self.demonstrator == "searcher" and moved(self, "expert_style"):
+            raise SpecError(f"params.expert_style: only used with demonstrator 'expert' (it is "
+                            f"'searcher'); expected its default, {default(self, 'expert_style')!r}")
         for key in ("hole_error_m", "wrist_friction_nm"):
             if not self.hidden_state and moved(self, key):
                 raise SpecError(f"params.{key}: acts only in the hidden-state variant; expected "

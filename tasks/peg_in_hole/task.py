@@ -14,6 +14,7 @@ from symrl.reps import Layout
 from symrl.tasks.peg_in_hole import env as peg_env, geometry, model as mdl
 from symrl.tasks.peg_in_hole.config import PegInHoleConfig
 from symrl.tasks.peg_in_hole.expert import ScriptedExpert
+from symrl.tasks.peg_in_hole.searcher import EnvSearcher, SearchParams
 from symrl.tasks.peg_in_hole.symmetry import transform_physics_state
 
 
@@ -91,8 +92,16 @@ class PegInHoleTask:
         return (-self.config.force_penalty / (1.0 - gamma) if gamma < 1.0 else -math.inf), 1.0
 
     def expert(self, seed: int) -> Callable[[dm_env.Environment], np.ndarray]:
+        """The demonstrator the config names: the scripted expert, or the observation-only
+        searcher (deterministic: it has no seed), told only what the robot's design and its
+        spec say (the hole's error bound, the wrist's bend)."""
+        config = self.config
+        if config.demonstrator == "searcher":
+            lever_m = mdl.PIVOT_TO_PEG_TOP_M + config.peg_length_m
+            return EnvSearcher(SearchParams(radius_m=config.hole_error_m + config.variant.tool_offset_m,
+                                            bend_m_per_nm=lever_m / config.wrist_bend_nm_per_rad))
         return ScriptedExpert(np.random.default_rng(seed), self.geometry.hole.circumradius,
-                              self.config.expert_style)
+                              config.expert_style)
 
     @staticmethod
     def transform_physics_state(physics, g: np.ndarray) -> None:
