@@ -1,0 +1,153 @@
+"""How far a search that reads only what the robot reads gets on the hidden hole (issue 48).
+
+The searcher (tasks/peg_in_hole/searcher.py) sees the 9-D observation and its own actions,
+never the true hole. Each strategy's grid is run on the square (seeds 1000 on); each
+strategy's best is then scored on fresh episodes of every shape (seeds 9000 on, which no
+version of the searcher was tuned on), beside the best memoryless controller of
+benchmarks/results/pomdp.md's grid (chosen there on seeds 1000 on), rerun on the same seeds.
+
+    python benchmarks/hidden_search.py grid -n 40
+    python benchmarks/hidden_search.py all -n 100 --select 40 --out benchmarks/results/hidden_search.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import itertools
+import platform
+import sys
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+import report
+from memoryless_controller import Controller
+
+from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
+from symrl.tasks.peg_in_hole.searcher import EnvSearcher, SearchParams
+
+SHAPES = ("square", "round", "hexagon", "triangle", "pentagon")
+GRIDS = {
+    "lattice": {"spacing_m": (0.006, 0.009, 0.012, 0.015), "press_m": (0.02, 0.04)},
+    "spiral": {"spacing_m": (0.004, 0.008), "speed": (0.6, 1.0), "press_m": (0.01, 0.02, 0.03)},
+    "edge": {"spacing_m": (0.012, 0.015), "edge_m": (0.0012, 0.0013), "press_m": (0.04,)},
+}
+# benchmarks/results/pomdp.md, "hidden: the best memoryless controller of a grid": the gain,
+# tolerance and descent chosen per shape on 20 episodes of its 27-controller grid.
+MEMORYLESS = {"square": Controller(0.7, 0.002, -0.5), "round": Controller(0.7, 0.008, -0.25),
+              "hexagon": Controller(0.2, 0.002, -0.5), "triangle": Controller(0.7, 0.004, -0.25),
+              "pentagon": Controller(0.2, 0.002, -0.25)}
+SELECT_SEED, SCORE_SEED = 1000, 9000
+Policy = Callable[[object], np.ndarray]
+
+
+@dataclass(frozen=True)
+class Score:
+    """Successes of n episodes and every episode's length (200 where it failed)."""
+
+    successes: int
+    lengths: tuple[int, ...]
+    success_lengths: tuple[int, ...]
+
+    @property
+    def n(self) -> int:
+        return len(self.lengths)
+
+    def cell(self) -> str:
+        ok = self.success_lengths
+        mean_ok = f"{np.mean(ok):.1f} ± {np.std(ok):.1f}" if ok else "–"
+        return (f"{self.successes}/{self.n} ({100 * self.successes / self.n:.0f} %), "
+                f"{np.mean(self.lengths):.1f}; {mean_ok}")
+
+
+def config_for(shape: str, hole_error_m: float = 0.03) -> PegInHoleConfig:
+    return PegInHoleConfig(part=shape, hidden_state=True, hole_error_m=hole_error_m)
+
+
+def episodes(config: PegInHoleConfig, make_policy: Callable[[], Policy], n: int, seed0: int) -> Score:
+    """n episodes of a fresh `make_policy()` each, driven as `symrl demos` drives a demonstrator:
+    policy(env) -> action. A success is symrl.episodes' rule: terminated on a positive reward."""
+    task, lengths, ok = make_task(config), [], []
+    for seed in range(seed0, seed0 + n):
+        env, policy = task.make_env(seed), make_policy()
+        ts, steps = env.reset(), 0
+        while not ts.last():
+            ts, steps = env.step(policy(env)), steps + 1
+        lengths.append(steps)
+        if ts.discount == 0.0 and ts.reward > 0.0:
+            ok.append(steps)
+    return Score(len(ok), tuple(lengths), tuple(ok))
+
+
+def search(config: PegInHoleConfig, params: SearchParams, n: int, seed0: int) -> Score:
+    return episodes(config, lambda: EnvSearcher(params), n, seed0)
+
+
+def memoryless(config: PegInHoleConfig, controller: Controller, n: int, seed0: int) -> Score:
+    return episodes(config, lambda: lambda env: controller(env.task.last_observation), n, seed0)
+
+
+def grid(strategy: str, n: int) -> tuple[list[str], SearchParams]:
+    """The strategy's grid on n episodes of the square; its rows and the best parameters."""
+    keys = list(GRIDS[strategy])
+    rows = [f"| {' | '.join(keys)} | success, mean length; successes' length |",
+            "|" + "---:|" * len(keys) + "---|"]
+    best, best_score = None, -1
+    for values in itertools.product(*GRIDS[strategy].values()):
+        params = SearchParams(strategy=strategy, **dict(zip(keys, values)))
+        score = search(config_for("square"), params, n, SELECT_SEED)
+        rows.append(f"| {' | '.join(f'{v:g}' for v in values)} | {score.cell()} |")
+        print(strategy, rows[-1], flush=True)
+        if score.successes > best_score:
+            best, best_score = params, score.successes
+    return rows, best
+
+
+def label(params: SearchParams) -> str:
+    return f"{params.strategy} ({', '.join(f'{k} {getattr(params, k):g}' for k in GRIDS[params.strategy])})"
+
+
+def shapes_table(best: list[SearchParams], n: int) -> list[str]:
+    rows = [f"| demonstrator | {' | '.join(SHAPES)} |", "|---|" + "---|" * len(SHAPES)]
+    for params in best:
+        cells = [search(config_for(shape), params, n, SCORE_SEED).cell() for shape in SHAPES]
+        rows.append(f"| {label(params)} | {' | '.join(cells)} |")
+        print(rows[-1], flush=True)
+    cells = [memoryless(config_for(shape), MEMORYLESS[shape], n, SCORE_SEED).cell() for shape in SHAPES]
+    rows.append(f"| best memoryless controller (pomdp.md's choice per shape) | {' | '.join(cells)} |")
+    print(rows[-1], flush=True)
+    return rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("what", choices=("grid", "all"))
+    parser.add_argument("-n", type=int, default=100, help="episodes per shape for the best of each grid")
+    parser.add_argument("--select", type=int, default=40, help="episodes per grid point (square)")
+    parser.add_argument("--out", default=None)
+    args = parser.parse_args()
+    t0 = time.perf_counter()
+    lines = ["# A search that reads only what the robot reads, on the hidden hole", "",
+             f"Command: `python benchmarks/hidden_search.py {' '.join(sys.argv[1:])}`  ",
+             f"Machine: {report.cpu_model()}, {platform.system()}, Python {platform.python_version()}, "
+             f"{datetime.date.today().isoformat()}, one process", ""]
+    best = []
+    for strategy in GRIDS:
+        rows, params = grid(strategy, args.select if args.what == "all" else args.n)
+        best.append(params)
+        lines += [f"## {strategy}: the grid on the square, {args.select if args.what == 'all' else args.n} "
+                  f"episodes (seeds {SELECT_SEED} on)", "", *rows, ""]
+    if args.what == "all":
+        lines += [f"## Each strategy's best on every shape, {args.n} fresh episodes (seeds {SCORE_SEED} on)",
+                  "", "Each cell: successes, mean episode length (200 where it failed); the "
+                  "successful episodes' mean length ± std.", "", *shapes_table(best, args.n), ""]
+    lines.append(f"Wall time {time.perf_counter() - t0:.0f} s.")
+    print("\n".join(lines))
+    report.write(args.out, lines)
+
+
+if __name__ == "__main__":
+    main()
