@@ -13,7 +13,8 @@ import pytest
 from symrl.cli import main
 from symrl.demos import load_demos
 from symrl.errors import SpecError
-from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
+from symrl.config import build
+from symrl.tasks.peg_in_hole import PegInHoleConfig, PegInHoleHardwareConfig, make_task
 from symrl.tasks.peg_in_hole.searcher import EnvSearcher, SearchParams, lattice
 
 STEPS = 60
@@ -99,3 +100,9 @@ def test_symrl_demos_records_the_searcher(tmp_path, capsys):
 def test_the_searcher_is_refused_where_it_does_not_apply(params, key):
     with pytest.raises(SpecError, match=f"params.{key}:"):
         PegInHoleConfig(part="square", **params)
+
+
+def test_the_hardware_task_refuses_the_searcher():
+    """Its reset puts the hole where the robot believes it, so it has no hidden hole to search."""
+    with pytest.raises(SpecError, match="task.params.demonstrator: 'searcher' acts only"):
+        build(PegInHoleHardwareConfig, {"demonstrator": "searcher"}, "task.params", "test")
