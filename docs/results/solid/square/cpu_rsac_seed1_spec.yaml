@@ -14,6 +14,7 @@ spec:
       insertion_depth_m: 0.03
       n_substeps: 50
       expert_style: human
+      demonstrator: expert
       torque_kind: pseudovector
       dynamics: authors
       hidden_state: false
