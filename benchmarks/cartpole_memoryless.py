@@ -26,6 +26,7 @@ import time
 import numpy as np
 import report
 
+from symrl.episodes import rollout
 from symrl.spec import build_task, load_spec
 
 SPECS = ("cartpole_balance_Z2", "cartpole_swingup_Z2")
@@ -43,14 +44,9 @@ def act(gains: tuple[float, float, float], observation: np.ndarray) -> np.ndarra
 
 def mean_return(task, gains: tuple[float, float, float], n: int, seed0: int) -> float:
     """The mean undiscounted return over n episodes, seeds seed0 on."""
-    total = 0.0
-    for seed in range(seed0, seed0 + n):
-        env = task.make_env(seed)
-        ts = env.reset()
-        while not ts.last():
-            ts = env.step(act(gains, ts.observation))
-            total += float(ts.reward)
-    return total / n
+    returns = [rollout(task.make_env(seed), lambda obs, prev: act(gains, obs)).ret
+               for seed in range(seed0, seed0 + n)]
+    return sum(returns) / n
 
 
 def main() -> None:

@@ -35,7 +35,7 @@ import variant_properties as props
 from memoryless_baseline import REFERENCE, SHAPES, config_for, scaled
 from memoryless_controller import Controller
 
-from symrl.episodes import ended_in_success
+from symrl.episodes import rollout
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole.variants import AUTHORS_ARM_XY, second_order
 
@@ -98,10 +98,7 @@ def successes(config: PegInHoleConfig, setting: Setting, gain: float, n: int, se
     for seed in range(seed0, seed0 + n):
         env = task.make_env(seed)
         apply(env.physics, setting)
-        ts = env.reset()
-        while not ts.last():
-            ts = env.step(controller(ts.observation))
-        wins += int(ended_in_success(ts))
+        wins += rollout(env, lambda obs, prev: controller(obs)).success
     return wins
 
 

@@ -26,6 +26,7 @@ import numpy as np
 import report
 from memoryless_controller import Controller
 
+from symrl.episodes import ended_in_success
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole.searcher import EnvSearcher, SearchParams
 
@@ -77,7 +78,7 @@ def episodes(config: PegInHoleConfig, make_policy: Callable[[], Policy], n: int,
         while not ts.last():
             ts, steps = env.step(policy(env)), steps + 1
         lengths.append(steps)
-        if ts.discount == 0.0 and ts.reward > 0.0:
+        if ended_in_success(ts):
             ok.append(steps)
     return Score(len(ok), tuple(lengths), tuple(ok))
 
