@@ -68,6 +68,11 @@ def config_for(shape: str, hole_error_m: float = 0.03) -> PegInHoleConfig:
     return PegInHoleConfig(part=shape, hidden_state=True, hole_error_m=hole_error_m)
 
 
+def searcher_params(shape: str, **choices) -> SearchParams:
+    """The search `choices` on the shape's hidden task, told what its robot and spec say."""
+    return make_task(config_for(shape)).searcher_params(**choices)
+
+
 def episodes(config: PegInHoleConfig, make_policy: Callable[[], Policy], n: int, seed0: int) -> Score:
     """n episodes of a fresh `make_policy()` each, driven as `symrl demos` drives a demonstrator:
     policy(env) -> action. A success is symrl.episodes' rule: terminated on a positive reward."""
@@ -98,7 +103,7 @@ def grid(strategy: str, n: int) -> tuple[list[str], SearchParams]:
             "|" + "---:|" * len(keys) + "---|"]
     best, best_score = None, -1
     for values in itertools.product(*GRIDS[strategy].values()):
-        params = SearchParams(strategy=strategy, **dict(zip(keys, values)))
+        params = searcher_params("square", strategy=strategy, **dict(zip(keys, values)))
         score = search(config_for("square"), params, n, SELECT_SEED)
         rows.append(f"| {' | '.join(f'{v:g}' for v in values)} | {score.cell()} |")
         print(strategy, rows[-1], flush=True)
@@ -114,7 +119,9 @@ def label(params: SearchParams) -> str:
 def shapes_table(best: list[SearchParams], n: int) -> list[str]:
     rows = [f"| demonstrator | {' | '.join(SHAPES)} |", "|---|" + "---|" * len(SHAPES)]
     for params in best:
-        cells = [search(config_for(shape), params, n, SCORE_SEED).cell() for shape in SHAPES]
+        choices = {key: getattr(params, key) for key in ("strategy", *GRIDS[params.strategy])}
+        cells = [search(config_for(shape), searcher_params(shape, **choices), n, SCORE_SEED).cell()
+                 for shape in SHAPES]
         rows.append(f"| {label(params)} | {' | '.join(cells)} |")
         print(rows[-1], flush=True)
     cells = [memoryless(config_for(shape), MEMORYLESS[shape], n, SCORE_SEED).cell() for shape in SHAPES]

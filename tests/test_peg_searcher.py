@@ -15,7 +15,7 @@ from symrl.demos import load_demos
 from symrl.errors import SpecError
 from symrl.config import build
 from symrl.tasks.peg_in_hole import PegInHoleConfig, PegInHoleHardwareConfig, make_task
-from symrl.tasks.peg_in_hole.searcher import EnvSearcher, SearchParams, lattice
+from symrl.tasks.peg_in_hole.searcher import EnvSearcher, lattice
 
 STEPS = 60
 
@@ -36,7 +36,7 @@ def test_its_actions_depend_on_the_observations_alone(strategy):
     """The same observations with the true hole moved elsewhere: the same actions. And handed
     an env that has nothing but the clock and the observation, it acts the same again."""
     task = make_task(PegInHoleConfig(part="square", hidden_state=True))
-    params = SearchParams(strategy=strategy)
+    params = task.searcher_params(strategy=strategy)
     seen, clock, actions = _episode(task.make_env(3), EnvSearcher(params))
     moved, replay, bare = task.make_env(4), EnvSearcher(params), EnvSearcher(params)
     moved.reset()
@@ -66,9 +66,9 @@ def test_it_inserts_when_the_hole_is_where_the_robot_believes(part):
 def test_a_new_episode_restarts_the_search():
     """One searcher over two episodes acts in the second as a fresh one does."""
     task = make_task(PegInHoleConfig(part="square", hidden_state=True))
-    reused = EnvSearcher()
+    reused = EnvSearcher(task.searcher_params())
     _episode(task.make_env(0), reused, 30)
-    again, fresh = _episode(task.make_env(1), reused, 30)[2], _episode(task.make_env(1), EnvSearcher(), 30)[2]
+    again, fresh = _episode(task.make_env(1), reused, 30)[2], _episode(task.make_env(1), EnvSearcher(task.searcher_params()), 30)[2]
     np.testing.assert_array_equal(np.array(again), np.array(fresh))
 
 

@@ -34,7 +34,6 @@ import dm_env
 import numpy as np
 
 from symrl.tasks.peg_in_hole import env as peg_env
-from symrl.tasks.peg_in_hole.variants import TOOL_OFFSET_M
 
 Strategy = Literal["lattice", "spiral", "edge"]
 SETTLE_STEPS = 4          # zero actions at the start: the reset leaves the arm moving
@@ -51,24 +50,24 @@ ZERO = np.zeros(3)
 @dataclass(frozen=True)
 class SearchParams:
     """What the search does; lengths in metres, speeds in action units (1 cm) per step. The
+    first two come from the robot's design and its spec (PegInHoleTask.searcher_params); the
     defaults are the best of benchmarks/results/hidden_search.md: the spiral."""
 
+    radius_m: float          # the disk to search: the hole's error bound and the peg end's
+    #                          offset off the arm tip
+    bend_m_per_nm: float     # the peg end's sideways travel per N·m of wrist torque: the
+    #                          pivot-to-end length over the wrist's bending stiffness
     strategy: Strategy = "spiral"
-    radius_m: float = 0.03 + TOOL_OFFSET_M   # the disk to search: the hole's error bound
-    #                                          and the peg end's offset off the arm tip
     spacing_m: float = 0.004                 # the spiral's pitch, or the lattice's
     press_m: float = 0.03                    # the target this far below the plate, pressing
     speed: float = 0.6                       # spiral: the arm's speed along it
     edge_m: float = 0.0013                   # edge: a tip this far down starts the fine lattice
-    # The peg end's sideways travel per N·m of wrist torque: the pivot-to-end length over the
-    # wrist's bending stiffness (0.12 m / 0.64 N·m/rad), the robot's design, not its state.
-    bend_m_per_nm: float = 0.12 / 0.64
 
 
 class Searcher:
     """observation -> action, with memory; `reset()` starts a new episode."""
 
-    def __init__(self, params: SearchParams = SearchParams()) -> None:
+    def __init__(self, params: SearchParams) -> None:
         self.params = params
         self.reset()
 
@@ -213,7 +212,7 @@ class EnvSearcher:
     it hands the searcher the env's latest observation and nothing else. A clock that goes
     back (the robot's own) starts a new episode."""
 
-    def __init__(self, params: SearchParams = SearchParams()) -> None:
+    def __init__(self, params: SearchParams) -> None:
         self.searcher = Searcher(params)
         self._last_time = math.inf
 

@@ -95,13 +95,19 @@ class PegInHoleTask:
         """The demonstrator the config names: the scripted expert, or the observation-only
         searcher (deterministic: it has no seed), told only what the robot's design and its
         spec say (the hole's error bound, the wrist's bend)."""
-        config = self.config
-        if config.demonstrator == "searcher":
-            lever_m = mdl.PIVOT_TO_PEG_TOP_M + config.peg_length_m
-            return EnvSearcher(SearchParams(radius_m=config.hole_error_m + config.variant.tool_offset_m,
-                                            bend_m_per_nm=lever_m / config.wrist_bend_nm_per_rad))
+        if self.config.demonstrator == "searcher":
+            return EnvSearcher(self.searcher_params())
         return ScriptedExpert(np.random.default_rng(seed), self.geometry.hole.circumradius,
-                              config.expert_style)
+                              self.config.expert_style)
+
+    def searcher_params(self, **choices) -> SearchParams:
+        """The searcher's parameters: what the search does (`choices`, SearchParams' fields),
+        and what the robot's design and the spec tell it: the disk to search (the hole's error
+        bound, widened by the peg end's offset) and the wrist's bend per N·m."""
+        config = self.config
+        lever_m = mdl.PIVOT_TO_PEG_TOP_M + config.peg_length_m
+        return SearchParams(radius_m=config.hole_error_m + config.variant.tool_offset_m,
+                            bend_m_per_nm=lever_m / config.wrist_bend_nm_per_rad, **choices)
 
     @staticmethod
     def transform_physics_state(physics, g: np.ndarray) -> None:
