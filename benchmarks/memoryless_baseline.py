@@ -33,7 +33,7 @@ from memoryless_controller import VARIANTS, Controller
 
 from symrl.episodes import ended_in_success
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
-from symrl.tasks.peg_in_hole import env as tsk
+from symrl.tasks.peg_in_hole import env as peg_env
 
 SHAPES = ("square", "round", "hexagon", "triangle", "pentagon")
 # docs/reference-simulator.md §7: successes of 20 (seeds 1000-1019), tol 4 mm, descent -0.5.
@@ -74,7 +74,7 @@ def run_episodes(config: PegInHoleConfig, controller: Controller, n: int, seed0:
         ts, steps, peak = env.reset(), 0, 0.0
         while not ts.last():
             ts = env.step(controller(ts.observation))
-            force = float(np.linalg.norm(ts.observation[3:6])) * tsk.FORCE_SCALE_N
+            force = float(np.linalg.norm(ts.observation[3:6])) * peg_env.FORCE_SCALE_N
             peak, steps = max(peak, force), steps + 1
             out.contact_steps += force > CONTACT_N
         out.successes += int(ended_in_success(ts))

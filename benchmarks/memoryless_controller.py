@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symrl.tasks.peg_in_hole import env as tsk
+from symrl.tasks.peg_in_hole import env as peg_env
 
 VARIANTS = {"damped": {"dynamics": "damped"}, "authors": {"dynamics": "authors"},
             "hidden": {"dynamics": "authors", "hidden_state": True}}
@@ -25,7 +25,7 @@ class Controller:
     descent: float = -0.5
 
     def __call__(self, observation: np.ndarray) -> np.ndarray:
-        tip_xy = observation[:2] * tsk.POSITION_SCALE_M
-        a_xy = np.clip(-self.gain * tip_xy / tsk.ACTION_STEP_M, -1.0, 1.0)
+        tip_xy = observation[:2] * peg_env.POSITION_SCALE_M
+        a_xy = np.clip(-self.gain * tip_xy / peg_env.ACTION_STEP_M, -1.0, 1.0)
         a_z = self.descent if np.hypot(*tip_xy) < self.tol_m else 0.0
         return np.array([*a_xy, a_z])

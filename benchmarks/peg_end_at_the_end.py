@@ -22,7 +22,7 @@ import numpy as np
 from symrl.policy import TrainedPolicy
 from symrl.episodes import rollout
 from symrl.runner import observation_kind
-from symrl.tasks.peg_in_hole import env as tsk
+from symrl.tasks.peg_in_hole import env as peg_env
 
 TIP_ON_AXIS_M, PEG_OFF_AXIS_M = 0.002, 0.005
 
@@ -47,7 +47,7 @@ def last_states(run_dir: str, episodes: int, seed: int) -> tuple[int, list[dict[
         if result.success:
             wins += 1
             continue
-        force = np.linalg.norm(result.episode.obs[-1][3:6]) * tsk.FORCE_SCALE_N
+        force = np.linalg.norm(result.episode.obs[-1][3:6]) * peg_env.FORCE_SCALE_N
         failed.append({**seen, "force": float(force)})
     return wins, failed
 

@@ -24,7 +24,7 @@ import report
 
 from symrl.tasks.peg_in_hole import PARTS, PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole import model as mdl, probes, solidity
-from symrl.tasks.peg_in_hole import env as tsk
+from symrl.tasks.peg_in_hole import env as peg_env
 from symrl.tasks.peg_in_hole.contact import CONTACT_MODELS, ContactModel
 
 OFFSETS_M = (0.01, 0.016, 0.022, 0.028, 0.034, 0.04)
@@ -51,7 +51,7 @@ class Tally:
 class WatchedEnv:
     """An env whose every step updates the tally's deepest contact and largest bend."""
 
-    def __init__(self, env: tsk.PegInHoleEnv, tally: Tally) -> None:
+    def __init__(self, env: peg_env.PegInHoleEnv, tally: Tally) -> None:
         self._env, self._tally = env, tally
 
     def __getattr__(self, name):
@@ -65,7 +65,7 @@ class WatchedEnv:
         return timestep
 
 
-def make_env(part: str, dynamics: str, cell: ContactModel) -> tsk.PegInHoleEnv:
+def make_env(part: str, dynamics: str, cell: ContactModel) -> peg_env.PegInHoleEnv:
     task = make_task(PegInHoleConfig(part=part, dynamics=dynamics))
     task.mjcf_model = mdl.build_mjcf(task.config, task.geometry, cell)
     return task.make_env(0)

@@ -20,7 +20,7 @@ import report
 
 from symrl.machine.cores import pin_to_one_core
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
-from symrl.tasks.peg_in_hole import env as tsk
+from symrl.tasks.peg_in_hole import env as peg_env
 from symrl.tasks.peg_in_hole.model import TIMESTEP_S
 
 PARTS = ("triangle", "square", "pentagon", "hexagon", "round")
@@ -60,7 +60,7 @@ def raw_rate(task, plans) -> float:
         env.reset()
         t0 = time.perf_counter()
         for a in actions:
-            d.ctrl[:] += tsk.ACTION_STEP_M * tsk.effective_action(a, task.config.variant.step_cap)
+            d.ctrl[:] += peg_env.ACTION_STEP_M * peg_env.effective_action(a, task.config.variant.step_cap)
             mujoco.mj_step(m, d, n_sub)
         elapsed += time.perf_counter() - t0
         steps += len(actions)

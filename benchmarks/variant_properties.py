@@ -13,7 +13,7 @@ import numpy as np
 from memoryless_controller import VARIANTS, Controller
 from symrl.episodes import ended_in_success
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
-from symrl.tasks.peg_in_hole import env as tsk
+from symrl.tasks.peg_in_hole import env as peg_env
 from symrl.tasks.peg_in_hole.probes import push_peg_end
 
 PROBE_FORCE_N = 1.0
@@ -52,7 +52,7 @@ def peg_end_offsets(config: PegInHoleConfig, controller, n: int, seed0: int = 10
 
 
 def _offset_mm(env, observation: np.ndarray) -> float:
-    seen_tip = observation[:2] * tsk.POSITION_SCALE_M
+    seen_tip = observation[:2] * peg_env.POSITION_SCALE_M
     return float(np.linalg.norm(env.physics.site_in_hole("peg_end")[:2] - seen_tip)) * 1000.0
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from symrl.tasks.peg_in_hole import env as tsk, variants
+from symrl.tasks.peg_in_hole import env as peg_env, variants
 
 PROBE_HEIGHT_M = 0.1     # the arm tip over the plate's centre, far from any contact
 SETTLE_STEPS, PUSH_STEPS = 10, 20
@@ -21,7 +21,7 @@ def push_peg_end(env, force_n: np.ndarray) -> tuple[np.ndarray, float]:
     at the peg end for PUSH_STEPS control steps, the flange held still in free air.  The push
     is released afterwards; the env is left where the probe put it."""
     physics = env.physics
-    tsk.place_arm(physics, np.array([0.0, 0.0, PROBE_HEIGHT_M]))
+    peg_env.place_arm(physics, np.array([0.0, 0.0, PROBE_HEIGHT_M]))
     physics.data.mocap_pos[:] = 0.0
     for _ in range(SETTLE_STEPS):
         env.step(np.zeros(3))
@@ -45,7 +45,7 @@ def blind_push(env, tip_xy_m: np.ndarray, steps: int = PUSH_STEPS_MAX) -> str | 
     the true hole at the believed one: the first state a solid cell could not reach, or None.
     A scripted controller, or a policy that keeps pressing, makes such pushes."""
     env.reset()
-    tsk.place_arm(env.physics, np.array([*tip_xy_m, variants.REST_HEIGHT_M]))
+    peg_env.place_arm(env.physics, np.array([*tip_xy_m, variants.REST_HEIGHT_M]))
     env.physics.data.mocap_pos[:] = 0.0
     return _first_violation(env, lambda: np.array([0.0, 0.0, -1.0]), steps)
 
