@@ -76,13 +76,16 @@ def fill(task: Any, spec: Spec, folder: Path, n: int) -> list[demos.Demo]:
     more as the success so far says, up to MOST·n + 2 in all; the successful ones."""
     wanted, most = math.ceil(n * SPARE) + 2, MOST * n + 2
     while True:
-        have = len(list(folder.glob("*.npz")))
-        if have < wanted:
+        made = len(list(folder.glob("*.npz")))
+        if made < wanted:
             if task.expert(DEMO_SEED) is None:
                 raise DataError(f"{spec.source}: train.demos: task {spec.task.name!r} has no "
                                 "expert; set train.demos: 0 and train.warmup_steps, or demo_dir")
-            demos.generate_demos(task, wanted - have, folder, seed=DEMO_SEED, start=have)
-        loaded, made = successful(task, folder), max(have, wanted)
+            demos.generate_demos(task, wanted - made, folder, seed=DEMO_SEED, start=made)
+            made = wanted
+        loaded = successful(task, folder)
         if len(loaded) >= n or made >= most:
             return loaded
-        wanted = min(most, made + math.ceil((n - len(loaded)) * SPARE * made / max(len(loaded), 1)))
+        success_rate = max(len(loaded), 1) / made     # none yet: as if one had succeeded
+        missing = n - len(loaded)
+        wanted = min(most, made + math.ceil(missing * SPARE / success_rate))
