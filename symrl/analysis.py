@@ -328,6 +328,39 @@ def seed_table(runs: Sequence[Path], threshold: float = 0.9, budget: int | None 
     return lines
 
 
+def guard_table(runs: Sequence[Path], budget: int | None = None) -> list[str]:
+    """One markdown row per folder and spec: its runs' training and evaluation episodes, and how
+    many of each the runner's guards flagged: a state out of the physics' reach (a part inside
+    another, the peg turned over) and a diverged simulation.  A count comes from the runs'
+    CSVs, so a README that quotes it redraws with them; "–" where a run was written before its
+    guard.  The folder is an exported run's results folder, or a run directory's runs root."""
+    grouped: dict[tuple[str, str], list[tuple[dict, list[dict]]]] = defaultdict(list)
+    read = read_runs(runs, budget)
+    for run, (record, rows), (spec, _) in zip(runs, read, _labels([record for record, _ in read])):
+        folder = run.parent.parent.parent if run.is_dir() else run.parent
+        grouped[str(folder), spec].append((record, rows))
+    lines = ["| folder | spec | runs | training episodes | out of reach | diverged | "
+             "evaluation episodes | out of reach | diverged |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for (folder, spec), members in sorted(grouped.items()):
+        trained = sum(rows[-1]["episodes"] for _, rows in members)
+        evaluated = sum(len(rows) * record["spec"]["eval"]["episodes"] for record, rows in members)
+        counts = [_count([rows[-1].get(key) for _, rows in members])
+                  for key in ("impossible_episodes", "diverged_episodes")]
+        evals = [_count([row.get(key) for _, rows in members for row in rows])
+                 for key in ("eval_impossible", "eval_diverged")]
+        lines.append(f"| {folder} | {spec} | {len(members)} | {trained:.0f} | {' | '.join(counts)} | "
+                     f"{evaluated:.0f} | {' | '.join(evals)} |")
+    return lines
+
+
+def _count(values: Sequence[Any]) -> str:
+    """The sum of a guard's counts, or "–" if any run's CSV lacks it (a count unknown)."""
+    if any(not isinstance(v, float) for v in values):
+        return ABSENT
+    return f"{sum(values):.0f}"
+
+
 def _phase1_cells(first: dict) -> str:
     """Phase 1's updates and wall time, from the first evaluation's row (made right after it)."""
     seconds = first.get("time/phase1_s")

@@ -149,7 +149,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 
 def cmd_table(args: argparse.Namespace) -> int:
-    from symrl.analysis import evaluation_table, seed_table, table, variant_table
+    from symrl.analysis import evaluation_table, guard_table, seed_table, table, variant_table
     if args.length and not args.by:
         raise SymrlError("--length: goes with --by (it changes what --by's cells show)")
     if args.phase1 and not args.seeds:
@@ -159,6 +159,8 @@ def cmd_table(args: argparse.Namespace) -> int:
         lines = variant_table(runs, args.by, args.budget, args.length)
     elif args.evals:
         lines = evaluation_table(runs, args.budget)
+    elif args.guards:
+        lines = guard_table(runs, args.budget)
     else:
         lines = seed_table(runs, budget=args.budget, phase1=args.phase1) if args.seeds else \
             table(runs, args.budget, args.markdown)
@@ -290,8 +292,8 @@ def build_parser() -> argparse.ArgumentParser:
     tb.add_argument("runs", nargs="+", help="run directories, exported runs or folders of either")
     tb.add_argument("--budget", type=int, metavar="ENV_STEPS", help=BUDGET_HELP)
     tb.add_argument("--markdown", action="store_true",
-                    help="the summary table as markdown, for a README (--seeds, --evals and --by "
-                         "always print markdown)")
+                    help="the summary table as markdown, for a README (--seeds, --evals, --guards "
+                         "and --by always print markdown)")
     mode = tb.add_mutually_exclusive_group()
     mode.add_argument("--seeds", action="store_true",
                       help="one markdown row per run instead: first ≥ 90 %% success, the end, wall time")
@@ -300,6 +302,9 @@ def build_parser() -> argparse.ArgumentParser:
                            "(repeatable), e.g. --by task.params.dynamics: what a variant changes")
     mode.add_argument("--evals", action="store_true",
                       help="one markdown row per run, one column per evaluation: its success")
+    mode.add_argument("--guards", action="store_true",
+                      help="one markdown row per spec: its episodes, and those that reached a "
+                           "state out of the physics' reach or diverged, in training and evaluation")
     tb.add_argument("--length", action="store_true",
                     help="with --by: each cell the converged episode length and the success over "
                          "the same last evaluations (Table II by part: --by task.params.part)")

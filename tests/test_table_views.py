@@ -1,5 +1,5 @@
 """The views of `symrl table` that README tables are generated from: the evaluation grid
-(`--evals`) and Table II by part (`--by KEY --length`)."""
+(`--evals`), Table II by part (`--by KEY --length`) and the guards' counts (`--guards`)."""
 
 from pathlib import Path
 
@@ -14,7 +14,8 @@ def exported(folder: Path, agent: str, seed: int, part: str, steps: list[int],
     folder.mkdir(parents=True, exist_ok=True)
     rundir.run_file(stem, rundir.SPEC_FILE).write_text(
         f"spec: {{task: {{params: {{part: {part}}}}}, agent: {{name: {agent}}}, "
-        f"train: {{seed: {seed}, env_steps: 200}}}}\nsource: specs/point.yaml\n")
+        f"train: {{seed: {seed}, env_steps: 200}}, eval: {{episodes: 10}}}}\n"
+        "source: specs/point.yaml\n")
     rundir.write_metrics(folder, [{"env_steps": n, "success_rate": s, "mean_length": m}
                                   for n, s, m in zip(steps, success, length)])
     (folder / rundir.METRICS_FILE).rename(rundir.run_file(stem, rundir.METRICS_FILE))
@@ -77,3 +78,26 @@ def test_phase1_without_seeds_is_a_one_line_error(tmp_path, capsys):
     assert main(["table", "--phase1", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip()
     assert err == "symrl: --phase1: goes with --seeds (it adds two columns to --seeds' rows)"
+
+
+def test_the_guards_count_each_folders_flagged_episodes_and_dash_what_a_csv_lacks(tmp_path, capsys):
+    """Training counts are cumulative (the last row's), evaluation counts are per evaluation
+    (summed); a run written before the out-of-reach guard leaves its folder's count unknown."""
+    guarded = [{"episodes": 40.0, "impossible_episodes": 1.0, "diverged_episodes": 0.0,
+                "eval_impossible": 0.0, "eval_diverged": 0.0},
+               {"episodes": 90.0, "impossible_episodes": 3.0, "diverged_episodes": 0.0,
+                "eval_impossible": 2.0, "eval_diverged": 1.0}]
+    old = [{"episodes": 50.0, "diverged_episodes": 0.0, "eval_diverged": 0.0}] * 2
+    for folder, seed, counts in ((tmp_path / "solid", 0, guarded), (tmp_path / "solid", 1, guarded),
+                                 (tmp_path / "old", 0, old)):
+        exported(folder, "rsac", seed, "square", [0, 200], [0.0, 1.0], [200.0, 12.0])
+        stem = folder / f"cpu_rsac_seed{seed}"
+        rows = [{**row, **count} for row, count in zip(rundir.read_metrics(stem), counts)]
+        rundir.write_metrics(folder, rows)
+        (folder / rundir.METRICS_FILE).replace(rundir.run_file(stem, rundir.METRICS_FILE))
+    assert main(["table", "--guards", str(tmp_path / "solid"), str(tmp_path / "old")]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0] == ("| folder | spec | runs | training episodes | out of reach | diverged | "
+                        "evaluation episodes | out of reach | diverged |")
+    assert lines[2:] == [f"| {tmp_path / 'old'} | point | 1 | 50 | – | 0 | 20 | – | 0 |",
+                         f"| {tmp_path / 'solid'} | point | 2 | 180 | 6 | 0 | 40 | 4 | 2 |"]
