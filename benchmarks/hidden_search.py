@@ -26,7 +26,7 @@ import numpy as np
 import report
 from memoryless_controller import Controller
 
-from symrl.episodes import ended_in_success
+from symrl.episodes import rollout
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole.searcher import EnvSearcher, SearchParams
 
@@ -74,17 +74,15 @@ def searcher_params(shape: str, **choices) -> SearchParams:
 
 
 def episodes(config: PegInHoleConfig, make_policy: Callable[[], Policy], n: int, seed0: int) -> Score:
-    """n episodes of a fresh `make_policy()` each, driven as `symrl demos` drives a demonstrator:
-    policy(env) -> action. A success is symrl.episodes' rule: terminated on a positive reward."""
+    """n episodes of a fresh `make_policy()` each, driven as `symrl demos` drives a demonstrator
+    (policy(env) -> action, through symrl.episodes.rollout), and counted by its success rule."""
     task, lengths, ok = make_task(config), [], []
     for seed in range(seed0, seed0 + n):
         env, policy = task.make_env(seed), make_policy()
-        ts, steps = env.reset(), 0
-        while not ts.last():
-            ts, steps = env.step(policy(env)), steps + 1
-        lengths.append(steps)
-        if ended_in_success(ts):
-            ok.append(steps)
+        recording = rollout(env, lambda obs, prev: policy(env))
+        lengths.append(recording.length)
+        if recording.success:
+            ok.append(recording.length)
     return Score(len(ok), tuple(lengths), tuple(ok))
 
 
