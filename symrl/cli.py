@@ -303,8 +303,9 @@ def build_parser() -> argparse.ArgumentParser:
     mode.add_argument("--evals", action="store_true",
                       help="one markdown row per run, one column per evaluation: its success")
     mode.add_argument("--guards", action="store_true",
-                      help="one markdown row per spec: its episodes, and those that reached a "
-                           "state out of the physics' reach or diverged, in training and evaluation")
+                      help="one markdown row per folder and spec: its episodes, and those that "
+                           "reached a state out of the physics' reach or diverged, in training and "
+                           "evaluation")
     tb.add_argument("--length", action="store_true",
                     help="with --by: each cell the converged episode length and the success over "
                          "the same last evaluations (Table II by part: --by task.params.part)")
