@@ -30,9 +30,9 @@ from symrl.episodes import rollout
 from symrl.spec import build_task, load_spec
 
 SPECS = ("cartpole_balance_Z2", "cartpole_swingup_Z2")
-GRID = {"k_x": (-1.0, -0.3, 0.0, 0.3, 1.0),
-        "k_s": (-8.0, -4.0, -2.0, 0.0, 2.0, 4.0, 8.0),
-        "k_cs": (-8.0, -2.0, 0.0, 2.0, 8.0)}
+GRID = {"k_x": (-3.0, -1.0, -0.3, 0.0, 0.3, 1.0, 3.0),
+        "k_s": (-16.0, -8.0, -4.0, -2.0, 0.0, 2.0, 4.0, 8.0, 16.0),
+        "k_cs": (-32.0, -16.0, -8.0, -2.0, 0.0, 2.0, 8.0, 16.0, 32.0)}
 
 
 def act(gains: tuple[float, float, float], observation: np.ndarray) -> np.ndarray:
@@ -40,6 +40,13 @@ def act(gains: tuple[float, float, float], observation: np.ndarray) -> np.ndarra
     x, cos, sin = observation
     k_x, k_s, k_cs = gains
     return np.clip([k_x * x + k_s * sin + k_cs * cos * sin], -1.0, 1.0)
+
+
+def on_edge(gains: tuple[float, ...]) -> str:
+    """The gains that sit on the grid's edge, where a wider grid might score higher."""
+    edge = [f"{name} = {g:g}" for (name, values), g in zip(GRID.items(), gains)
+            if g in (min(values), max(values))]
+    return ", ".join(edge) or "none"
 
 
 def mean_return(task, gains: tuple[float, float, float], n: int, seed0: int) -> float:
@@ -65,7 +72,8 @@ def main() -> None:
              f"best on {args.fresh} fresh episodes (seeds 5000 on). Return: the sum of dm_control's "
              "smooth reward over 250 control steps, at most 250.", "",
              "| spec | best (k_x, k_s, k_cs) | its return on the grid's episodes | on fresh episodes, "
-             "mean ± std | zero force on fresh episodes |", "|---|---|---:|---:|---:|"]
+             "mean ± std | zero force on fresh episodes | on the grid's edge |",
+             "|---|---|---:|---:|---:|---|"]
     for name in SPECS:
         task = build_task(load_spec(name))
         scores = {g: mean_return(task, g, args.n, 1000) for g in itertools.product(*GRID.values())}
@@ -73,7 +81,7 @@ def main() -> None:
         fresh = [mean_return(task, best, 1, 5000 + i) for i in range(args.fresh)]
         idle = mean_return(task, (0.0, 0.0, 0.0), args.fresh, 5000)
         lines.append(f"| {name} | {best} | {scores[best]:.1f} | {np.mean(fresh):.1f} ± "
-                     f"{np.std(fresh):.1f} | {idle:.1f} |")
+                     f"{np.std(fresh):.1f} | {idle:.1f} | {on_edge(best)} |")
         print(lines[-1], flush=True)
     lines += ["", f"Wall time {time.perf_counter() - t0:.0f} s."]
     report.write(args.out, lines)
