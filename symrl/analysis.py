@@ -153,8 +153,7 @@ def plot(runs: Sequence[Path], out: Path, title: str | None = None,
          metric: str = "success_rate", one_panel: bool = False, budget: int | None = None) -> Path:
     """The panels of `panels` side by side (mean ± std over seeds), as the paper's Fig. 5;
     `title` goes over the whole figure."""
-    if metric not in METRICS:
-        raise DataError(f"--metric {metric}: expected one of {', '.join(METRICS)}")
+    _check_metric(metric)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -183,10 +182,20 @@ def plot(runs: Sequence[Path], out: Path, title: str | None = None,
     return out
 
 
-def success_area(rows: Sequence[dict]) -> float:
-    """A run's mean success over all its evaluations: the area under its learning curve, the
-    sample efficiency that a final success of 100 % hides."""
-    return float(np.mean([r["success_rate"] for r in rows]))
+def success_area(rows: Sequence[dict], metric: str = "success_rate") -> float:
+    """A run's mean success (or other `metric`) over all its evaluations: the area under its
+    learning curve, the sample efficiency that a final success of 100 % hides."""
+    return float(np.mean([r[metric] for r in rows]))
+
+
+def _check_metric(metric: str) -> None:
+    if metric not in METRICS:
+        raise DataError(f"--metric {metric}: expected one of {', '.join(METRICS)}")
+
+
+def _shown(metric: str, value: float) -> str:
+    """A value of `metric` as a table cell: a success rate in percent, a return or length as is."""
+    return f"{value:.0%}" if metric == "success_rate" else f"{value:.1f}"
 
 
 class _TableEntry(NamedTuple):
@@ -240,13 +249,15 @@ def table(runs: Sequence[Path], budget: int | None = None, markdown: bool = Fals
 
 
 def variant_table(runs: Sequence[Path], keys: Sequence[str], budget: int | None = None,
-                  length: bool = False) -> list[str]:
+                  length: bool = False, metric: str = "success_rate") -> list[str]:
     """One markdown row per agent, one column per combination of the dotted `keys`' values (a
     task variant, or the part): what each variant changes, agent by agent.  A cell is the mean
     success over all evaluations ± its std over seeds, the success at the end (mean over seeds)
-    and the number of seeds; with `length`, the converged episode length ± its std over seeds
+    and the number of seeds, or the same of another `metric` (the return, for a task without
+    a success criterion); with `length`, the converged episode length ± its std over seeds
     and the success over the same last evaluations (Table II, agent by part).  A cell pools its
     runs whatever else differs, so give it the runs of one comparison (one budget)."""
+    _check_metric(metric)
     cells: dict[tuple[str, tuple], list[list[dict]]] = defaultdict(list)
     for record, rows in read_runs(runs, budget):
         flat = _leaves(record["spec"])
@@ -257,19 +268,21 @@ def variant_table(runs: Sequence[Path], keys: Sequence[str], budget: int | None 
     names = [", ".join(f"{key.rsplit('.', 1)[-1]}={value}" for key, value in zip(keys, variant))
              for variant in variants]
     lines = [f"| agent | {' | '.join(names)} |", "|---|" + "---|" * len(variants)]
-    cell = _length_cell if length else _success_cell
     for agent in agents:
-        row = [cell(cells[agent, variant]) if (agent, variant) in cells else ABSENT
+        row = [(_length_cell(cells[agent, variant]) if length else
+                _metric_cell(cells[agent, variant], metric))
+               if (agent, variant) in cells else ABSENT
                for variant in variants]
         lines.append(f"| {agent} | {' | '.join(row)} |")
     return lines
 
 
-def _success_cell(runs: Sequence[Sequence[dict]]) -> str:
-    """Success over all evaluations ± std over seeds, then the mean success at the end."""
-    areas = [success_area(rows) for rows in runs]
-    end = np.mean([rows[-1]["success_rate"] for rows in runs])
-    return f"{np.mean(areas):.0%} ± {np.std(areas):.0%} (end {end:.0%}, {_seeds(len(runs))})"
+def _metric_cell(runs: Sequence[Sequence[dict]], metric: str) -> str:
+    """`metric` over all evaluations ± std over seeds, then its mean over seeds at the end."""
+    areas = [success_area(rows, metric) for rows in runs]
+    end = np.mean([rows[-1][metric] for rows in runs])
+    return (f"{_shown(metric, np.mean(areas))} ± {_shown(metric, np.std(areas))} "
+            f"(end {_shown(metric, end)}, {_seeds(len(runs))})")
 
 
 def _length_cell(runs: Sequence[Sequence[dict]]) -> str:
@@ -279,12 +292,14 @@ def _length_cell(runs: Sequence[Sequence[dict]]) -> str:
             f"{_seeds(len(runs))})")
 
 
-def evaluation_table(runs: Sequence[Path], budget: int | None = None) -> list[str]:
-    """One markdown row per run, one column per evaluation: its success rate, then the mean over
-    all evaluations.  It shows what a summary hides: when a run first learned, its best, whether
+def evaluation_table(runs: Sequence[Path], budget: int | None = None,
+                     metric: str = "success_rate") -> list[str]:
+    """One markdown row per run, one column per evaluation: its success rate (or other
+    `metric`), then the mean over all evaluations.  It shows what a summary hides: when a run first learned, its best, whether
     it held what it learned.  A run is named by its path below the runs' common folder; a column
     by the fewest env steps at which a run made that evaluation (evaluations come at the first
     episode end past each multiple of the interval)."""
+    _check_metric(metric)
     read = read_runs(runs, budget)
     common = Path(os.path.commonpath([run.parent for run in runs]))
     evals = max(len(rows) for _, rows in read)
@@ -292,9 +307,9 @@ def evaluation_table(runs: Sequence[Path], budget: int | None = None) -> list[st
     lines = [f"| run | {' | '.join(f'{n / 1000:.1f}k' for n in steps)} | mean over evaluations |",
              "|---|" + "---:|" * (evals + 1)]
     for run, (_, rows) in zip(runs, read):
-        cells = [f"{r['success_rate']:.0%}" for r in rows] + [ABSENT] * (evals - len(rows))
+        cells = [_shown(metric, r[metric]) for r in rows] + [ABSENT] * (evals - len(rows))
         lines.append(f"| {run.relative_to(common)} | {' | '.join(cells)} | "
-                     f"{success_area(rows):.0%} |")
+                     f"{_shown(metric, success_area(rows, metric))} |")
     return lines
 
 

@@ -154,11 +154,15 @@ def cmd_table(args: argparse.Namespace) -> int:
         raise SymrlError("--length: goes with --by (it changes what --by's cells show)")
     if args.phase1 and not args.seeds:
         raise SymrlError("--phase1: goes with --seeds (it adds two columns to --seeds' rows)")
+    if args.metric and not (args.by or args.evals) or args.metric and args.length:
+        raise SymrlError("--metric: goes with --by (without --length) or --evals (what their "
+                         "cells show)")
+    metric = args.metric or "success_rate"
     runs = _results(args.runs)
     if args.by:
-        lines = variant_table(runs, args.by, args.budget, args.length)
+        lines = variant_table(runs, args.by, args.budget, args.length, metric)
     elif args.evals:
-        lines = evaluation_table(runs, args.budget)
+        lines = evaluation_table(runs, args.budget, metric)
     elif args.guards:
         lines = guard_table(runs, args.budget)
     else:
@@ -309,6 +313,9 @@ def build_parser() -> argparse.ArgumentParser:
     tb.add_argument("--length", action="store_true",
                     help="with --by: each cell the converged episode length and the success over "
                          "the same last evaluations (Table II by part: --by task.params.part)")
+    tb.add_argument("--metric", help="with --by or --evals: what a cell shows, success_rate "
+                                     "(default), mean_return (a task without a success "
+                                     "criterion, as cart-pole) or mean_length")
     tb.add_argument("--phase1", action="store_true",
                     help="with --seeds: two more columns, phase 1's updates and its wall time")
     dc = sub.add_parser("docs", help="rewrite the marked tables of README.md and docs/ from their commands",

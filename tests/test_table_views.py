@@ -1,5 +1,6 @@
 """The views of `symrl table` that README tables are generated from: the evaluation grid
-(`--evals`), Table II by part (`--by KEY --length`) and the guards' counts (`--guards`)."""
+(`--evals`), Table II by part (`--by KEY --length`), the return where a task has no success
+criterion (`--metric`) and the guards' counts (`--guards`)."""
 
 from pathlib import Path
 
@@ -8,7 +9,8 @@ from symrl.cli import main
 
 
 def exported(folder: Path, agent: str, seed: int, part: str, steps: list[int],
-             success: list[float], length: list[float]) -> None:
+             success: list[float], length: list[float], returns: list[float] | None = None
+             ) -> None:
     """A run as `symrl export` writes it: CSV and resolved spec, named by agent and seed."""
     stem = folder / f"cpu_{agent}_seed{seed}"
     folder.mkdir(parents=True, exist_ok=True)
@@ -16,8 +18,10 @@ def exported(folder: Path, agent: str, seed: int, part: str, steps: list[int],
         f"spec: {{task: {{params: {{part: {part}}}}}, agent: {{name: {agent}}}, "
         f"train: {{seed: {seed}, env_steps: 200}}, eval: {{episodes: 10}}}}\n"
         "source: specs/point.yaml\n")
-    rundir.write_metrics(folder, [{"env_steps": n, "success_rate": s, "mean_length": m}
-                                  for n, s, m in zip(steps, success, length)])
+    rundir.write_metrics(folder, [{"env_steps": n, "success_rate": s, "mean_length": m,
+                                   "mean_return": r}
+                                  for n, s, m, r in zip(steps, success, length,
+                                                        returns or [0.0] * len(steps))])
     (folder / rundir.METRICS_FILE).rename(rundir.run_file(stem, rundir.METRICS_FILE))
 
 
@@ -43,6 +47,32 @@ def test_table_ii_by_part_gives_each_cell_the_converged_length_and_success(tmp_p
         "| agent | part=round | part=square |", "|---|---|---|",
         "| rsac | – | 17.0 ± 3.0 (success 83%, 2 seeds) |",
         "| sac_obs | 120.0 ± 0.0 (success 50%, 1 seed) | – |"]
+
+
+def test_metric_shows_the_return_where_a_task_has_no_success_criterion(tmp_path, capsys):
+    """Cart-pole never terminates, so its success is 0 for every agent: --metric mean_return
+    gives --by's cells and --evals' columns the evaluation return instead."""
+    for seed, returns in ((0, [10.0, 100.0, 200.0]), (1, [10.0, 50.0, 100.0])):
+        exported(tmp_path, "rsac", seed, "cartpole", [0, 100, 200], [0.0] * 3, [250.0] * 3,
+                 returns)
+    assert main(["table", "--by", "task.params.part", "--metric", "mean_return",
+                 str(tmp_path)]) == 0
+    # over all evaluations: (10 + 100 + 200) / 3 = 103.3 and (10 + 50 + 100) / 3 = 53.3
+    assert capsys.readouterr().out.splitlines() == [
+        "| agent | part=cartpole |", "|---|---|", "| rsac | 78.3 ± 25.0 (end 150.0, 2 seeds) |"]
+    assert main(["table", "--evals", "--metric", "mean_return", str(tmp_path)]) == 0
+    assert capsys.readouterr().out.splitlines()[2] == (
+        "| cpu_rsac_seed0 | 10.0 | 100.0 | 200.0 | 103.3 |")
+
+
+def test_metric_outside_by_and_evals_or_unknown_is_a_one_line_error(tmp_path, capsys):
+    exported(tmp_path, "rsac", 0, "square", [0, 200], [0.0, 1.0], [9.0, 9.0])
+    assert main(["table", "--seeds", "--metric", "mean_return", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.strip() == (
+        "symrl: --metric: goes with --by (without --length) or --evals (what their cells show)")
+    assert main(["table", "--by", "task.params.part", "--metric", "return", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.strip() == (
+        "symrl: --metric return: expected one of success_rate, mean_return, mean_length")
 
 
 def test_length_without_by_is_a_one_line_error(tmp_path, capsys):
