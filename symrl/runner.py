@@ -21,6 +21,7 @@ from typing import Any, Callable
 import dm_env
 import jax
 import numpy as np
+import sympy as sp
 
 from symrl import atomic_file, checkpoint, eta, registry, rundir
 from symrl.api import Agent, Spaces
@@ -29,7 +30,7 @@ from symrl.check import prove_symmetry
 from symrl.demo_cache import demos_for_run
 from symrl.episodes import Recording, rollout
 from symrl.errors import DataError, SymrlError
-from symrl.groups import load_group
+from symrl.groups import group_from_generators
 from symrl.reps import Layout
 from symrl.runlog import RunLogger, next_phase1_line
 from symrl.spec import Spec, build_task
@@ -48,13 +49,15 @@ def build_spaces(task: Any, spec: Spec) -> Spaces:
 
     The group is proven a symmetry of the task first, as `symrl check` proves it, so nothing
     trains with a wrong one (SymmetryError).  A state-observation agent then gets the trivial
-    group: its state has no declared field layout.
+    group on the same space (the plane for the peg, the cart's line for cart-pole): its state
+    has no declared field layout, and the action's still needs the group's dimension.
     """
     proven = prove_symmetry(spec, task)
     bounds = getattr(task, "return_bounds", None)
     if observation_kind(spec) == "state":
         layout = Layout.of([("state", "scalar", task.state_dim)])
-        return Spaces.build(layout, task.action_layout, load_group(TRIVIAL_GROUP), bounds)
+        trivial = group_from_generators(TRIVIAL_GROUP, [sp.eye(proven.group.dim)])
+        return Spaces.build(layout, task.action_layout, trivial, bounds)
     return replace(proven, return_bounds=bounds)
 
 

@@ -9,6 +9,8 @@ from symrl.cli import main
 from symrl.errors import SymmetryError
 from symrl.groups import load_group
 from symrl.reps import representation
+from symrl.runner import build_spaces
+from symrl.spec import build_task, load_spec
 from symrl.tasks.cartpole import CartpoleConfig, CartpoleTask
 
 SPECS = ["specs/cartpole_balance_Z2.yaml", "specs/cartpole_swingup_Z2.yaml"]
@@ -76,6 +78,18 @@ def test_env_contract_seeded_truncated_positions_only():
     assert np.allclose(runs[0][:, 1] ** 2 + runs[0][:, 2] ** 2, 1.0)
     assert task.make_env(3, "state").reset().observation.shape == (5,)
     assert env.action_spec().minimum == -1 and env.action_spec().maximum == 1
+
+
+@pytest.mark.parametrize("name", ["cartpole_swingup_Z2", "square_FxyR4"])
+def test_the_state_agent_gets_the_trivial_group_on_the_tasks_own_space(name):
+    """SAC-State sees the full state, on which no group action is declared: the identity alone,
+    on the line for cart-pole (its 1-component force), on the plane for the peg."""
+    spec = load_spec(name, agent="sac_state")
+    task = build_task(spec)
+    spaces = build_spaces(task, spec)
+    assert spaces.group.order == 1 and spaces.group.dim == spec.group.dim
+    assert np.array_equal(spaces.rho_act, np.eye(task.action_layout.dim)[None])
+    assert spaces.obs_dim == task.state_dim
 
 
 @pytest.mark.slow
