@@ -5,9 +5,10 @@ from pathlib import Path
 import pytest
 
 from markers import slow_cases
-from symrl import rundir
+from symrl import registry, rundir
 from symrl.cli import main
 from symrl.policy import TrainedPolicy
+from symrl.runner import build
 from symrl.spec import load_spec
 
 SPECS = sorted(p.stem for p in (Path(__file__).parents[1] / "specs").glob("*.yaml"))
@@ -23,6 +24,15 @@ TINY = ["--profile", "quick", "--set", "train.env_steps=40", "--set", "train.dem
 def test_shipped_spec_checks(name, capsys):
     assert main(["check", name]) == 0
     assert "proven a symmetry" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("name", ["cartpole_swingup_Z2", "square_FxyR4"])
+@pytest.mark.parametrize("agent", sorted(registry.agents()))
+def test_every_agent_builds_on_every_task(name, agent):
+    """`--agent A` is a spec's one-flag comparison: each shipped agent must compose with each
+    task (SAC-State once failed on cart-pole, whose force has one component)."""
+    task, spaces, built = build(load_spec(name, agent=agent))
+    assert spaces.action_dim == task.action_layout.dim and built is not None
 
 
 def test_paper_specs_use_the_papers_demos_and_best_groups():
