@@ -6,6 +6,12 @@ strategy's best is then scored on fresh episodes of every shape (seeds 9000 on, 
 version of the searcher was tuned on), beside the best memoryless controller of
 benchmarks/results/pomdp.md's grid (chosen there on seeds 1000 on), rerun on the same seeds.
 
+The best is the one with the highest mean return, the task's own objective: an insertion is
+worth 1 and every step at `force_threshold_n` (25 N) or more costs 0.1, so a search that
+inserts often by pressing hard can still be worth less than none (its demonstrations then teach
+an agent to keep off the plate). Each grid tries its presses as positions (`press_n` none) and
+force-limited to 30 % and 60 % of that threshold.
+
     python benchmarks/hidden_search.py grid -n 40
     python benchmarks/hidden_search.py all -n 100 --select 40 --out benchmarks/results/hidden_search.md
 """
@@ -31,10 +37,14 @@ from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
 from symrl.tasks.peg_in_hole.searcher import EnvSearcher, SearchParams
 
 SHAPES = ("square", "round", "hexagon", "triangle", "pentagon")
+FORCE_LIMIT_N = (None, 7.5, 15.0)
 GRIDS = {
-    "lattice": {"spacing_m": (0.006, 0.009, 0.012, 0.015), "press_m": (0.02, 0.04)},
-    "spiral": {"spacing_m": (0.004, 0.008), "speed": (0.6, 1.0), "press_m": (0.01, 0.02, 0.03)},
-    "edge": {"spacing_m": (0.012, 0.015), "edge_m": (0.0012, 0.0013), "press_m": (0.04,)},
+    "lattice": {"spacing_m": (0.009, 0.012, 0.015, 0.018), "press_m": (0.04,),
+                "press_n": FORCE_LIMIT_N},
+    "spiral": {"spacing_m": (0.004, 0.008), "speed": (0.6,), "press_m": (0.03,),
+               "press_n": FORCE_LIMIT_N},
+    "edge": {"spacing_m": (0.012, 0.015), "edge_m": (0.0005, 0.0013), "press_m": (0.04,),
+             "press_n": FORCE_LIMIT_N},
 }
 # benchmarks/results/pomdp.md, "hidden: the best memoryless controller of a grid": the gain,
 # tolerance and descent chosen per shape on 20 episodes of its 27-controller grid.
@@ -47,11 +57,12 @@ Policy = Callable[[object], np.ndarray]
 
 @dataclass(frozen=True)
 class Score:
-    """Successes of n episodes and every episode's length (200 where it failed)."""
+    """Successes of n episodes, every episode's length (200 where it failed) and return."""
 
     successes: int
     lengths: tuple[int, ...]
     success_lengths: tuple[int, ...]
+    returns: tuple[float, ...]
 
     @property
     def n(self) -> int:
@@ -61,7 +72,7 @@ class Score:
         ok = self.success_lengths
         mean_ok = f"{np.mean(ok):.1f} ± {np.std(ok):.1f}" if ok else "–"
         return (f"{self.successes}/{self.n} ({100 * self.successes / self.n:.0f} %), "
-                f"{np.mean(self.lengths):.1f}; {mean_ok}")
+                f"{np.mean(self.lengths):.1f}; {mean_ok}; return {np.mean(self.returns):.2f}")
 
 
 def config_for(shape: str, hole_error_m: float = 0.03) -> PegInHoleConfig:
@@ -76,14 +87,15 @@ def searcher_params(shape: str, **choices) -> SearchParams:
 def episodes(config: PegInHoleConfig, make_policy: Callable[[], Policy], n: int, seed0: int) -> Score:
     """n episodes of a fresh `make_policy()` each, driven as `symrl demos` drives a demonstrator
     (policy(env) -> action, through symrl.episodes.rollout), and counted by its success rule."""
-    task, lengths, ok = make_task(config), [], []
+    task, lengths, ok, returns = make_task(config), [], [], []
     for seed in range(seed0, seed0 + n):
         env, policy = task.make_env(seed), make_policy()
         recording = rollout(env, lambda obs, prev: policy(env))
         lengths.append(recording.length)
+        returns.append(float(recording.rewards.sum()))
         if recording.success:
             ok.append(recording.length)
-    return Score(len(ok), tuple(lengths), tuple(ok))
+    return Score(len(ok), tuple(lengths), tuple(ok), tuple(returns))
 
 
 def search(config: PegInHoleConfig, params: SearchParams, n: int, seed0: int) -> Score:
@@ -95,23 +107,29 @@ def memoryless(config: PegInHoleConfig, controller: Controller, n: int, seed0: i
 
 
 def grid(strategy: str, n: int) -> tuple[list[str], SearchParams]:
-    """The strategy's grid on n episodes of the square; its rows and the best parameters."""
+    """The strategy's grid on n episodes of the square; its rows and the parameters of the
+    highest mean return."""
     keys = list(GRIDS[strategy])
-    rows = [f"| {' | '.join(keys)} | success, mean length; successes' length |",
+    rows = [f"| {' | '.join(keys)} | success, mean length; successes' length; return |",
             "|" + "---:|" * len(keys) + "---|"]
-    best, best_score = None, -1
+    best, best_score = None, -np.inf
     for values in itertools.product(*GRIDS[strategy].values()):
         params = searcher_params("square", strategy=strategy, **dict(zip(keys, values)))
         score = search(config_for("square"), params, n, SELECT_SEED)
-        rows.append(f"| {' | '.join(f'{v:g}' for v in values)} | {score.cell()} |")
+        rows.append(f"| {' | '.join(_shown(v) for v in values)} | {score.cell()} |")
         print(strategy, rows[-1], flush=True)
-        if score.successes > best_score:
-            best, best_score = params, score.successes
+        if np.mean(score.returns) > best_score:
+            best, best_score = params, float(np.mean(score.returns))
     return rows, best
 
 
+def _shown(value: float | None) -> str:
+    return "none" if value is None else f"{value:g}"
+
+
 def label(params: SearchParams) -> str:
-    return f"{params.strategy} ({', '.join(f'{k} {getattr(params, k):g}' for k in GRIDS[params.strategy])})"
+    choices = ", ".join(f"{k} {_shown(getattr(params, k))}" for k in GRIDS[params.strategy])
+    return f"{params.strategy} ({choices})"
 
 
 def shapes_table(best: list[SearchParams], n: int) -> list[str]:
@@ -149,7 +167,8 @@ def main() -> None:
     if args.what == "all":
         lines += [f"## Each strategy's best on every shape, {args.n} fresh episodes (seeds {SCORE_SEED} on)",
                   "", "Each cell: successes, mean episode length (200 where it failed); the "
-                  "successful episodes' mean length ± std.", "", *shapes_table(best, args.n), ""]
+                  "successful episodes' mean length ± std; the mean return.", "",
+                  *shapes_table(best, args.n), ""]
     lines.append(f"Wall time {time.perf_counter() - t0:.0f} s.")
     print("\n".join(lines))
     report.write(args.out, lines)

@@ -1,6 +1,8 @@
 """The observation-only searcher (tasks/peg_in_hole/searcher.py): it reads nothing but what the
-robot reads, it inserts when the hole is where the robot believes it, and `demonstrator:
-searcher` records demonstrations with it (and is refused where it does not apply).
+robot reads, it inserts when the hole is where the robot believes it, its force-limited press
+stays below the task's force penalty, and `demonstrator: searcher` (or
+`force_limited_searcher`) records demonstrations with it (and is refused where it does not
+apply).
 benchmarks/results/hidden_search.md measures it over 100 episodes per shape."""
 
 from __future__ import annotations
@@ -63,6 +65,27 @@ def test_it_inserts_when_the_hole_is_where_the_robot_believes(part):
         assert ts.discount == 0.0 and ts.reward > 0.0, f"{part} seed {seed}: not inserted"
 
 
+def _penalised_steps(demonstrator: str, seeds: range) -> int:
+    """Steps at or above the task's force threshold, over whole episodes from `seeds`."""
+    task = make_task(PegInHoleConfig(part="square", hidden_state=True, demonstrator=demonstrator))
+    count = 0
+    for seed in seeds:
+        env, policy = task.make_env(seed), task.expert(seed)
+        ts = env.reset()
+        while not ts.last():
+            ts = env.step(policy(env))
+            count += abs(env.physics.wrench_hole()[0][2]) >= task.config.force_threshold_n
+    return count
+
+
+def test_the_force_limited_press_keeps_below_the_force_penalty():
+    """The position press earns the penalty on most of its search, the force-limited one on
+    almost none of it (an overshoot of the arm's lag at most)."""
+    limited, pressed = (_penalised_steps(name, range(1000, 1002))
+                        for name in ("force_limited_searcher", "searcher"))
+    assert limited <= 4 < 40 <= pressed, (limited, pressed)
+
+
 def test_a_new_episode_restarts_the_search():
     """One searcher over two episodes acts in the second as a fresh one does."""
     task = make_task(PegInHoleConfig(part="square", hidden_state=True))
@@ -95,6 +118,7 @@ def test_symrl_demos_records_the_searcher(tmp_path, capsys):
 
 @pytest.mark.parametrize("params, key", [
     ({"demonstrator": "searcher"}, "demonstrator"),
+    ({"demonstrator": "force_limited_searcher"}, "demonstrator"),
     ({"demonstrator": "searcher", "hidden_state": True, "expert_style": "fast"}, "expert_style"),
 ])
 def test_the_searcher_is_refused_where_it_does_not_apply(params, key):

@@ -112,8 +112,9 @@ class PegInHoleConfig:
     # Who records the demonstrations (`symrl demos`, phase 1): `expert`, the scripted expert,
     # which reads the true hole (expert.py); `searcher`, which reads only the observation and
     # searches the believed disk by feel (searcher.py), so its demonstrations show the search
-    # that the hidden-state variant needs.
-    demonstrator: Literal["expert", "searcher"] = "expert"
+    # that the hidden-state variant needs; `force_limited_searcher`, the same search pressing
+    # to 30 % of `force_threshold_n` at most, so that its demonstrations are not penalised.
+    demonstrator: Literal["expert", "searcher", "force_limited_searcher"] = "expert"
     # How the observation layout declares the F/T torque.  "pseudovector" is physically right;
     # "vector" transforms it like a polar vector, as the reference code does (wrong under
     # reflections), for the ablation that measures what that costs.
@@ -149,13 +150,15 @@ class PegInHoleConfig:
         if self.insertion_depth_m > self.hole_depth_m:
             raise SpecError(f"params.insertion_depth_m: {self.insertion_depth_m} m is deeper than the "
                             f"hole (hole_depth_m = {self.hole_depth_m} m); expected ≤ hole_depth_m")
-        if self.demonstrator == "searcher" and not self.hidden_state:
-            raise SpecError("params.demonstrator: 'searcher' acts only in the hidden-state "
-                            "variant (elsewhere the hole is where the robot believes it, which "
-                            "the expert may read); expected hidden_state: true, or 'expert'")
-        if self.demonstrator == "searcher" and moved(self, "expert_style"):
+        if self.demonstrator != "expert" and not self.hidden_state:
+            raise SpecError(f"params.demonstrator: {self.demonstrator!r} acts only in the "
+                            "hidden-state variant (elsewhere the hole is where the robot "
+                            "believes it, which the expert may read); expected hidden_state: "
+                            "true, or 'expert'")
+        if self.demonstrator != "expert" and moved(self, "expert_style"):
             raise SpecError(f"params.expert_style: only used with demonstrator 'expert' (it is "
-                            f"'searcher'); expected its default, {default(self, 'expert_style')!r}")
+                            f"{self.demonstrator!r}); expected its default, "
+                            f"{default(self, 'expert_style')!r}")
         for key in ("hole_error_m", "wrist_friction_nm"):
             if not self.hidden_state and moved(self, key):
                 raise SpecError(f"params.{key}: acts only in the hidden-state variant; expected "

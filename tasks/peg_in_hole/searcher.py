@@ -20,6 +20,12 @@ off tells the two apart. Strategies (`SearchParams.strategy`):
   threshold; easing off then puts the end down under the arm, further out on the spiral.
 - `edge`: the lattice, but a press whose tip sinks a little (the peg over the hole's edge,
   tipped in) makes it probe a finer lattice round that point first.
+
+A press is a position, `press_m` below the plate, unless `press_n` limits it: then the target
+goes down only while the force the sensor reads stays below `press_n`, and eases up while it
+does not, as a force-limited robot presses. The task penalises every step at
+`force_threshold_n` (25 N) or more, so a search that presses harder earns a negative return
+even where it inserts (benchmarks/results/hidden_search.md).
 benchmarks/results/hidden_search.md measures each on every shape.
 """
 
@@ -44,6 +50,9 @@ INSERT_SPEED = 0.5        # action units per step while inserting
 STALL_STEPS = 4           # inserting without the tip sinking 1 mm for this long: try again
 INSERT_TRIES = 3          # pushes before the searcher gives the point up
 EASE_M = 0.003            # easing off, the target this far above the tip
+PRESS_STEP_M = 0.004     # a force-limited press moves its target this much per step
+FORCE_LIMIT_SHARE = 0.3   # `demonstrator: force_limited_searcher` presses to this share of the
+#                           task's penalty threshold
 ZERO = np.zeros(3)
 
 
@@ -62,6 +71,7 @@ class SearchParams:
     press_m: float = 0.03                    # the target this far below the plate, pressing
     speed: float = 0.6                       # spiral: the arm's speed along it
     edge_m: float = 0.0013                   # edge: a tip this far down starts the fine lattice
+    press_n: float | None = None             # a force limit on the press (N), or none
 
 
 class Searcher:
@@ -112,6 +122,26 @@ class Searcher:
         tx, ty = self._obs[6:8] * peg_env.TORQUE_SCALE_NM
         return self.params.bend_m_per_nm * np.array([ty, -tx])
 
+    def _force_n(self) -> float:
+        """The normal force the sensor reads, in N."""
+        return abs(float(self._obs[5])) * peg_env.FORCE_SCALE_N
+
+    def _press_z(self) -> float:
+        """The pressing target's height for this step: `press_m` below the plate, or with
+        `press_n` a step lower while the force is below it and a step higher while it is not."""
+        p, z = self.params, float(self._target[2])
+        if p.press_n is None:
+            return -p.press_m
+        if self._force_n() < p.press_n:
+            return max(z - PRESS_STEP_M, -p.press_m)
+        return z + PRESS_STEP_M
+
+    def _pressed(self) -> bool:
+        """Whether the press is as deep as it goes: at `press_m`, or at `press_n`."""
+        p = self.params
+        return self._target[2] <= -p.press_m + 1e-9 or (
+            p.press_n is not None and self._force_n() >= p.press_n)
+
     def _sunk(self, depth_m: float = DROP_M) -> bool:
         return bool(self._tip()[2] < -depth_m)
 
@@ -132,8 +162,8 @@ class Searcher:
         p = self.params
         yield from self._go(np.array([*xy, HOVER_M]))
         deepest = math.inf
-        while self._target[2] > -p.press_m + 1e-9:
-            yield self._move(np.array([*xy, -p.press_m]))
+        while not self._pressed():
+            yield self._move(np.array([*xy, self._press_z()]))
             deepest = min(deepest, float(self._tip()[2]))
             if self._sunk():
                 yield from self._insert(push_first=True)
@@ -149,12 +179,14 @@ class Searcher:
         for sweep in itertools.count():
             yield from self._go(np.array([*self._target[:2], HOVER_M]))
             yield from self._go(np.array([0.0, 0.0, HOVER_M]))
-            yield from self._go(np.array([0.0, 0.0, -p.press_m]))
+            while not self._pressed():
+                yield self._move(np.array([0.0, 0.0, self._press_z()]))
             if sweep:
                 yield from self._insert(push_first=True)
             theta, r = 0.0, 0.0
             while r <= p.radius_m:
-                yield self._move(np.array([r * math.cos(theta), r * math.sin(theta), -p.press_m]))
+                yield self._move(np.array([r * math.cos(theta), r * math.sin(theta),
+                                           self._press_z()]))
                 if self._sunk():
                     yield from self._insert(push_first=False)
                 # on along the spiral by one step of arc length

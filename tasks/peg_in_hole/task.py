@@ -14,7 +14,7 @@ from symrl.reps import Layout
 from symrl.tasks.peg_in_hole import env as peg_env, geometry, model as mdl
 from symrl.tasks.peg_in_hole.config import PegInHoleConfig
 from symrl.tasks.peg_in_hole.expert import ScriptedExpert
-from symrl.tasks.peg_in_hole.searcher import EnvSearcher, SearchParams
+from symrl.tasks.peg_in_hole.searcher import FORCE_LIMIT_SHARE, EnvSearcher, SearchParams
 from symrl.tasks.peg_in_hole.symmetry import transform_physics_state
 
 
@@ -97,6 +97,9 @@ class PegInHoleTask:
         spec say (the hole's error bound, the wrist's bend)."""
         if self.config.demonstrator == "searcher":
             return EnvSearcher(self.searcher_params())
+        if self.config.demonstrator == "force_limited_searcher":
+            return EnvSearcher(self.searcher_params(
+                press_n=FORCE_LIMIT_SHARE * self.config.force_threshold_n))
         return ScriptedExpert(np.random.default_rng(seed), self.geometry.hole.circumradius,
                               self.config.expert_style)
 
