@@ -52,6 +52,7 @@ MEMORYLESS = {"square": Controller(0.7, 0.002, -0.5), "round": Controller(0.7, 0
               "hexagon": Controller(0.2, 0.002, -0.5), "triangle": Controller(0.7, 0.004, -0.25),
               "pentagon": Controller(0.2, 0.002, -0.25)}
 SELECT_SEED, SCORE_SEED = 1000, 9000
+TITLE = "A search that reads only what the robot reads, on the hidden hole"
 Policy = Callable[[object], np.ndarray]
 
 
@@ -154,24 +155,26 @@ def main() -> None:
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
     t0 = time.perf_counter()
-    lines = ["# A search that reads only what the robot reads, on the hidden hole", "",
-             f"Command: `python benchmarks/hidden_search.py {' '.join(sys.argv[1:])}`  ",
+    lines = [f"Command: `python benchmarks/hidden_search.py {' '.join(sys.argv[1:])}`  ",
              f"Machine: {report.cpu_model()}, {platform.system()}, Python {platform.python_version()}, "
              f"{datetime.date.today().isoformat()}, one process", ""]
     best = []
     for strategy in GRIDS:
         rows, params = grid(strategy, args.select if args.what == "all" else args.n)
         best.append(params)
-        lines += [f"## {strategy}: the grid on the square, {args.select if args.what == 'all' else args.n} "
+        lines += [f"### {strategy}: the grid on the square, {args.select if args.what == 'all' else args.n} "
                   f"episodes (seeds {SELECT_SEED} on)", "", *rows, ""]
     if args.what == "all":
-        lines += [f"## Each strategy's best on every shape, {args.n} fresh episodes (seeds {SCORE_SEED} on)",
+        lines += [f"### Each strategy's best on every shape, {args.n} fresh episodes (seeds {SCORE_SEED} on)",
                   "", "Each cell: successes, mean episode length (200 where it failed); the "
                   "successful episodes' mean length ± std; the mean return.", "",
                   *shapes_table(best, args.n), ""]
     lines.append(f"Wall time {time.perf_counter() - t0:.0f} s.")
     print("\n".join(lines))
-    report.write(args.out, lines)
+    if args.out:   # earlier sittings stay below, each under its own heading
+        report.add_section(args.out, TITLE, f"{datetime.date.today().isoformat()}: each "
+                           "strategy's best by mean return, presses as positions and force-limited",
+                           lines)
 
 
 if __name__ == "__main__":
