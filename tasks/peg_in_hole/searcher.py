@@ -25,8 +25,8 @@ A press is a position, `press_m` below the plate, unless `press_n` limits it: th
 goes down only while the force the sensor reads stays below `press_n`, and eases up while it
 does not, as a force-limited robot presses. The task penalises every step at
 `force_threshold_n` (25 N) or more, so a search that presses harder earns a negative return
-even where it inserts (benchmarks/results/hidden_search.md).
-benchmarks/results/hidden_search.md measures each on every shape.
+even where it inserts. benchmarks/results/hidden_search.md measures each strategy, pressed
+either way, on every shape.
 """
 
 from __future__ import annotations
@@ -50,7 +50,7 @@ INSERT_SPEED = 0.5        # action units per step while inserting
 STALL_STEPS = 4           # inserting without the tip sinking 1 mm for this long: try again
 INSERT_TRIES = 3          # pushes before the searcher gives the point up
 EASE_M = 0.003            # easing off, the target this far above the tip
-PRESS_STEP_M = 0.004     # a force-limited press moves its target this much per step
+PRESS_STEP_M = 0.004      # a force-limited press moves its target this much per step
 FORCE_LIMIT_SHARE = 0.3   # `demonstrator: force_limited_searcher` presses to this share of the
 #                           task's penalty threshold
 ZERO = np.zeros(3)
@@ -60,7 +60,8 @@ ZERO = np.zeros(3)
 class SearchParams:
     """What the search does; lengths in metres, speeds in action units (1 cm) per step. The
     first two come from the robot's design and its spec (PegInHoleTask.searcher_params); the
-    defaults are the best of benchmarks/results/hidden_search.md: the spiral."""
+    defaults are the spiral that inserted most often in benchmarks/results/hidden_search.md's
+    earlier sitting, pressing as a position (`demonstrator: searcher`)."""
 
     radius_m: float          # the disk to search: the hole's error bound and the peg end's
     #                          offset off the arm tip
