@@ -30,7 +30,7 @@ from symrl.episodes import rollout
 from symrl.spec import build_task, load_spec
 
 SPECS = ("cartpole_balance_Z2", "cartpole_swingup_Z2")
-GRID = {"k_x": (-3.0, -1.0, -0.3, 0.0, 0.3, 1.0, 3.0),
+GRID = {"k_x": (-10.0, -3.0, -1.0, -0.3, 0.0, 0.3, 1.0, 3.0, 10.0),
         "k_s": (-16.0, -8.0, -4.0, -2.0, 0.0, 2.0, 4.0, 8.0, 16.0),
         "k_cs": (-32.0, -16.0, -8.0, -2.0, 0.0, 2.0, 8.0, 16.0, 32.0)}
 
