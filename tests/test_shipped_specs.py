@@ -14,6 +14,9 @@ from symrl.spec import load_spec
 SPECS = sorted(p.stem for p in (Path(__file__).parents[1] / "specs").glob("*.yaml"))
 PEG_SPECS = [s for s in SPECS if not s.startswith("cartpole")]
 FAST_SPEC = "square_FxyR4"      # the README's first command: the edit loop runs it end to end
+# the shipped agents only: test modules register fakes, and which are in depends on the order
+SHIPPED_AGENTS = sorted(name for name, plugin in registry.agents().items()
+                        if plugin.factory.__module__.startswith("symrl."))
 # Both phases, two evaluations and the plot, on as few updates as run them (a tenth per step)
 TINY = ["--profile", "quick", "--set", "train.env_steps=40", "--set", "train.demos=2",
         "--set", "train.eval_every=40", "--set", "eval.episodes=1",
@@ -27,7 +30,7 @@ def test_shipped_spec_checks(name, capsys):
 
 
 @pytest.mark.parametrize("name", ["cartpole_swingup_Z2", "square_FxyR4"])
-@pytest.mark.parametrize("agent", sorted(registry.agents()))
+@pytest.mark.parametrize("agent", SHIPPED_AGENTS)
 def test_every_agent_builds_on_every_task(name, agent):
     """`--agent A` is a spec's one-flag comparison: each shipped agent must compose with each
     task (SAC-State once failed on cart-pole, whose force has one component)."""
