@@ -34,10 +34,13 @@ from memoryless_controller import Controller
 
 from symrl.episodes import rollout
 from symrl.tasks.peg_in_hole import PegInHoleConfig, make_task
-from symrl.tasks.peg_in_hole.searcher import EnvSearcher, SearchParams
+from symrl.tasks.peg_in_hole.searcher import FORCE_LIMIT_SHARE, EnvSearcher, SearchParams
 
 SHAPES = ("square", "round", "hexagon", "triangle", "pentagon")
-FORCE_LIMIT_N = (None, 7.5, 15.0)
+# presses as positions, and limited to the force-limited searcher's share of the task's
+# penalty threshold and to twice that (7.5 and 15 N of 25)
+_THRESHOLD_N = PegInHoleConfig(part="square").force_threshold_n
+FORCE_LIMIT_N = (None, FORCE_LIMIT_SHARE * _THRESHOLD_N, 2 * FORCE_LIMIT_SHARE * _THRESHOLD_N)
 GRIDS = {
     "lattice": {"spacing_m": (0.009, 0.012, 0.015, 0.018), "press_m": (0.04,),
                 "press_n": FORCE_LIMIT_N},
@@ -69,11 +72,15 @@ class Score:
     def n(self) -> int:
         return len(self.lengths)
 
+    @property
+    def mean_return(self) -> float:
+        return float(np.mean(self.returns))
+
     def cell(self) -> str:
         ok = self.success_lengths
         mean_ok = f"{np.mean(ok):.1f} ± {np.std(ok):.1f}" if ok else "–"
         return (f"{self.successes}/{self.n} ({100 * self.successes / self.n:.0f} %), "
-                f"{np.mean(self.lengths):.1f}; {mean_ok}; return {np.mean(self.returns):.2f}")
+                f"{np.mean(self.lengths):.1f}; {mean_ok}; return {self.mean_return:.2f}")
 
 
 def config_for(shape: str, hole_error_m: float = 0.03) -> PegInHoleConfig:
@@ -119,8 +126,8 @@ def grid(strategy: str, n: int) -> tuple[list[str], SearchParams]:
         score = search(config_for("square"), params, n, SELECT_SEED)
         rows.append(f"| {' | '.join(_shown(v) for v in values)} | {score.cell()} |")
         print(strategy, rows[-1], flush=True)
-        if np.mean(score.returns) > best_score:
-            best, best_score = params, float(np.mean(score.returns))
+        if score.mean_return > best_score:
+            best, best_score = params, score.mean_return
     return rows, best
 
 

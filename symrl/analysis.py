@@ -295,8 +295,8 @@ def _length_cell(runs: Sequence[Sequence[dict]]) -> str:
 def evaluation_table(runs: Sequence[Path], budget: int | None = None,
                      metric: str = "success_rate") -> list[str]:
     """One markdown row per run, one column per evaluation: its success rate (or other
-    `metric`), then the mean over all evaluations.  It shows what a summary hides: when a run first learned, its best, whether
-    it held what it learned.  A run is named by its path below the runs' common folder; a column
+    `metric`), then the mean over all evaluations.  It shows what a summary hides: when a run
+    first learned, its best, whether it held what it learned.  A run is named by its path below the runs' common folder; a column
     by the fewest env steps at which a run made that evaluation (evaluations come at the first
     episode end past each multiple of the interval)."""
     _check_metric(metric)

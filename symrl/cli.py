@@ -154,7 +154,7 @@ def cmd_table(args: argparse.Namespace) -> int:
         raise SymrlError("--length: goes with --by (it changes what --by's cells show)")
     if args.phase1 and not args.seeds:
         raise SymrlError("--phase1: goes with --seeds (it adds two columns to --seeds' rows)")
-    if args.metric and not (args.by or args.evals) or args.metric and args.length:
+    if args.metric and (args.length or not (args.by or args.evals)):
         raise SymrlError("--metric: goes with --by (without --length) or --evals (what their "
                          "cells show)")
     metric = args.metric or "success_rate"
