@@ -13,11 +13,16 @@ dm_control's smooth reward summed over the spec's 250 control steps (at most 250
 
     python benchmarks/cartpole_memoryless.py -n 3 --fresh 20 \
         --out benchmarks/results/cartpole_memoryless.md
+
+It also writes the best controller's and zero force's fresh scores as a reference CSV
+(`--csv`), which `symrl plot --reference` and `symrl table --by ... --reference` draw beside
+the agents.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
 import datetime
 import itertools
 import platform
@@ -27,6 +32,7 @@ import numpy as np
 import report
 
 from symrl.episodes import rollout
+from symrl.references import FIELDS
 from symrl.spec import build_task, load_spec
 
 SPECS = ("cartpole_balance_Z2", "cartpole_swingup_Z2")
@@ -61,6 +67,8 @@ def main() -> None:
     p.add_argument("-n", type=int, default=3, help="episodes per controller of the grid")
     p.add_argument("--fresh", type=int, default=20, help="episodes to score the best on")
     p.add_argument("--out", default="benchmarks/results/cartpole_memoryless.md")
+    p.add_argument("--csv", default="benchmarks/results/cartpole_memoryless.csv",
+                   help="the reference CSV that symrl plot and table read")
     args = p.parse_args()
     t0 = time.perf_counter()
     size = int(np.prod([len(v) for v in GRID.values()]))
@@ -74,17 +82,31 @@ def main() -> None:
              "| spec | best (k_x, k_s, k_cs) | its return on the grid's episodes | on fresh episodes, "
              "mean ± std | zero force on fresh episodes | on the grid's edge |",
              "|---|---|---:|---:|---:|---|"]
+    references: list[tuple[str, str, list[float]]] = []
     for name in SPECS:
         task = build_task(load_spec(name))
         scores = {g: mean_return(task, g, args.n, 1000) for g in itertools.product(*GRID.values())}
         best = max(scores, key=scores.get)
         fresh = [mean_return(task, best, 1, 5000 + i) for i in range(args.fresh)]
-        idle = mean_return(task, (0.0, 0.0, 0.0), args.fresh, 5000)
+        idle = [mean_return(task, (0.0, 0.0, 0.0), 1, 5000 + i) for i in range(args.fresh)]
         lines.append(f"| {name} | {best} | {scores[best]:.1f} | {np.mean(fresh):.1f} ± "
-                     f"{np.std(fresh):.1f} | {idle:.1f} | {on_edge(best)} |")
+                     f"{np.std(fresh):.1f} | {np.mean(idle):.1f} | {on_edge(best)} |")
         print(lines[-1], flush=True)
+        references += [(name, f"memoryless controller, best of {size}", fresh),
+                       (name, "zero force", idle)]
     lines += ["", f"Wall time {time.perf_counter() - t0:.0f} s."]
     report.write(args.out, lines)
+    write_references(args.csv, references)
+
+
+def write_references(path: str, rows: list[tuple[str, str, list[float]]]) -> None:
+    """The reference CSV: each controller's fresh returns as mean, std and episodes."""
+    with open(path, "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(FIELDS)
+        for spec, controller, returns in rows:
+            out.writerow([spec, controller, "mean_return", f"{np.mean(returns):.3f}",
+                          f"{np.std(returns):.3f}", len(returns)])
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ from typing import Any, NamedTuple, Sequence
 
 import numpy as np
 
+from symrl import references as refs
 from symrl import rundir
 from symrl.errors import DataError
 
@@ -150,14 +151,18 @@ def panels(data: dict[tuple[str, str], Curve], one_panel: bool = False
 
 
 def plot(runs: Sequence[Path], out: Path, title: str | None = None,
-         metric: str = "success_rate", one_panel: bool = False, budget: int | None = None) -> Path:
+         metric: str = "success_rate", one_panel: bool = False, budget: int | None = None,
+         references: Sequence[Path] = ()) -> Path:
     """The panels of `panels` side by side (mean ± std over seeds), as the paper's Fig. 5;
-    `title` goes over the whole figure."""
+    `title` goes over the whole figure.  Each row of the `references` CSVs for a panel's spec
+    is a dashed level with its ± std band: a baseline controller beside the agents."""
     _check_metric(metric)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    layout = panels(curves(runs, metric, budget), one_panel)
+    data = curves(runs, metric, budget)
+    layout = panels(data, one_panel)
+    levels = refs.matching(references, {spec for spec, _ in data}, metric) if references else []
     bounded = metric == "success_rate"
     fig, axes = plt.subplots(1, len(layout), figsize=(5 * len(layout) + 2 * one_panel,
                                                     3.6 + 0.4 * bool(title)),
@@ -168,6 +173,11 @@ def plot(runs: Sequence[Path], out: Path, title: str | None = None,
             low, high = (np.clip(mean - std, 0, 1), np.clip(mean + std, 0, 1)) if bounded \
                 else (mean - std, mean + std)
             ax.fill_between(x, low, high, alpha=0.2)
+        for k, ref in enumerate(r for r in levels if one_panel or r.spec == panel):
+            shade = f"{0.15 + 0.25 * (k % 3):.2f}"
+            name = f"{ref.spec}: {ref.label()}" if one_panel else ref.label()
+            ax.axhline(ref.mean, color=shade, ls=("--", ":", "-.")[k % 3], lw=1.2, label=name)
+            ax.axhspan(ref.mean - ref.std, ref.mean + ref.std, color=shade, alpha=0.08, lw=0)
         ax.set(title=panel, xlabel="environment steps (phase 2)", ylabel=METRICS[metric])
         if bounded:
             ax.set_ylim(-0.02, 1.02)
@@ -249,20 +259,26 @@ def table(runs: Sequence[Path], budget: int | None = None, markdown: bool = Fals
 
 
 def variant_table(runs: Sequence[Path], keys: Sequence[str], budget: int | None = None,
-                  length: bool = False, metric: str = "success_rate") -> list[str]:
+                  length: bool = False, metric: str = "success_rate",
+                  references: Sequence[Path] = ()) -> list[str]:
     """One markdown row per agent, one column per combination of the dotted `keys`' values (a
     task variant, or the part): what each variant changes, agent by agent.  A cell is the mean
     success over all evaluations ± its std over seeds, the success at the end (mean over seeds)
     and the number of seeds, or the same of another `metric` (the return, for a task without
     a success criterion); with `length`, the converged episode length ± its std over seeds
     and the success over the same last evaluations (Table II, agent by part).  A cell pools its
-    runs whatever else differs, so give it the runs of one comparison (one budget)."""
+    runs whatever else differs, so give it the runs of one comparison (one budget).
+
+    Each controller of the `references` CSVs is one more row, after the agents: its mean ± std
+    over episodes in the column that holds all of its spec's runs and only them."""
     _check_metric(metric)
     cells: dict[tuple[str, tuple], list[list[dict]]] = defaultdict(list)
+    specs_in: dict[tuple, set[str]] = defaultdict(set)
     for record, rows in read_runs(runs, budget):
         flat = _leaves(record["spec"])
         variant = tuple(str(flat.get(key, ABSENT)) for key in keys)
         cells[record["spec"]["agent"]["name"], variant].append(rows)
+        specs_in[variant].add(Path(record.get("source", "run")).stem)
     agents = sorted({agent for agent, _ in cells})
     variants = sorted({variant for _, variant in cells})
     names = [", ".join(f"{key.rsplit('.', 1)[-1]}={value}" for key, value in zip(keys, variant))
@@ -274,6 +290,29 @@ def variant_table(runs: Sequence[Path], keys: Sequence[str], budget: int | None 
                if (agent, variant) in cells else ABSENT
                for variant in variants]
         lines.append(f"| {agent} | {' | '.join(row)} |")
+    if references:
+        lines += _reference_rows(references, variants, specs_in, metric)
+    return lines
+
+
+def _reference_rows(paths: Sequence[Path], variants: Sequence[tuple],
+                    specs_in: dict[tuple, set[str]], metric: str) -> list[str]:
+    """`variant_table`'s rows of the reference controllers.  A reference fills the one column
+    whose runs are all of its spec, and no other column holds that spec; a reference that fills
+    no column is an error, not a row of dashes."""
+    levels = refs.matching(paths, set().union(*specs_in.values()), metric)
+    column = {spec: v for v in variants for spec in specs_in[v] if specs_in[v] == {spec}
+              and sum(spec in specs_in[w] for w in variants) == 1}
+    placed = [r for r in levels if r.spec in column]
+    if not placed:
+        raise DataError(f"{', '.join(map(str, paths))}: no reference falls in one column: each "
+                        "column must hold the runs of a single spec, and that spec no other")
+    lines = []
+    for controller in dict.fromkeys(r.controller for r in placed):
+        row = {column[r.spec]: f"{_shown(metric, r.mean)} ± {_shown(metric, r.std)} "
+                               f"({r.episodes} episodes)"
+               for r in placed if r.controller == controller}
+        lines.append(f"| {controller} | {' | '.join(row.get(v, ABSENT) for v in variants)} |")
     return lines
 
 

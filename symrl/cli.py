@@ -144,7 +144,8 @@ def _results(paths: Sequence[str]) -> list[Path]:
 def cmd_plot(args: argparse.Namespace) -> int:
     from symrl.analysis import plot
     print(plot(_results(args.runs), Path(args.out), title=args.title, metric=args.metric,
-               one_panel=args.one_panel, budget=args.budget))
+               one_panel=args.one_panel, budget=args.budget,
+               references=[Path(r) for r in args.reference or ()]))
     return 0
 
 
@@ -152,6 +153,9 @@ def cmd_table(args: argparse.Namespace) -> int:
     from symrl.analysis import evaluation_table, guard_table, seed_table, table, variant_table
     if args.length and not args.by:
         raise SymrlError("--length: goes with --by (it changes what --by's cells show)")
+    if args.reference and (args.length or not args.by):
+        raise SymrlError("--reference: goes with --by (without --length): a reference is a row "
+                         "of its cells")
     if args.phase1 and not args.seeds:
         raise SymrlError("--phase1: goes with --seeds (it adds two columns to --seeds' rows)")
     if args.metric and (args.length or not (args.by or args.evals)):
@@ -160,7 +164,8 @@ def cmd_table(args: argparse.Namespace) -> int:
     metric = args.metric or "success_rate"
     runs = _results(args.runs)
     if args.by:
-        lines = variant_table(runs, args.by, args.budget, args.length, metric)
+        lines = variant_table(runs, args.by, args.budget, args.length, metric,
+                              [Path(r) for r in args.reference or ()])
     elif args.evals:
         lines = evaluation_table(runs, args.budget, metric)
     elif args.guards:
@@ -290,6 +295,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="every spec and agent on one plot, for an ablation across specs")
     pl.add_argument("--metric", default="success_rate",
                     help="success_rate (default), mean_return or mean_length")
+    pl.add_argument("--reference", action="append", metavar="CSV",
+                    help=REFERENCE_HELP + ": a dashed level on its spec's panel")
     tb = sub.add_parser("table", help="converged episode length vs demos (the paper's Table II)",
                         description="Mean episode length over the last evaluations, beside the demos', "
                                     "and the success over all evaluations (mean ± std over seeds).")
@@ -316,6 +323,8 @@ def build_parser() -> argparse.ArgumentParser:
     tb.add_argument("--metric", help="with --by or --evals: what a cell shows, success_rate "
                                      "(default), mean_return (a task without a success "
                                      "criterion, as cart-pole) or mean_length")
+    tb.add_argument("--reference", action="append", metavar="CSV",
+                    help="with --by: " + REFERENCE_HELP + ": a row after the agents")
     tb.add_argument("--phase1", action="store_true",
                     help="with --seeds: two more columns, phase 1's updates and its wall time")
     dc = sub.add_parser("docs", help="rewrite the marked tables of README.md and docs/ from their commands",
@@ -360,6 +369,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 BUDGET_HELP = ("read runs extended past this many env steps as they were at it, e.g. 20000 "
                "for runs extended from 20k to 40k")
+REFERENCE_HELP = ("a reference controller's CSV (columns spec,controller,metric,mean,std,"
+                  "episodes), as benchmarks/cartpole_memoryless.py writes; repeatable")
 
 # commands whose time is jitted updates: worth restarting once for huge pages
 HEAVY_COMMANDS = frozenset({"run", "sweep"})

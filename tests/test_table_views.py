@@ -1,6 +1,7 @@
 """The views of `symrl table` that README tables are generated from: the evaluation grid
 (`--evals`), Table II by part (`--by KEY --length`), the return where a task has no success
-criterion (`--metric`) and the guards' counts (`--guards`)."""
+criterion (`--metric`), a reference controller's row (`--reference`) and the guards' counts
+(`--guards`)."""
 
 from pathlib import Path
 
@@ -9,15 +10,15 @@ from symrl.cli import main
 
 
 def exported(folder: Path, agent: str, seed: int, part: str, steps: list[int],
-             success: list[float], length: list[float], returns: list[float] | None = None
-             ) -> None:
+             success: list[float], length: list[float], returns: list[float] | None = None,
+             source: str = "point") -> None:
     """A run as `symrl export` writes it: CSV and resolved spec, named by agent and seed."""
     stem = folder / f"cpu_{agent}_seed{seed}"
     folder.mkdir(parents=True, exist_ok=True)
     rundir.run_file(stem, rundir.SPEC_FILE).write_text(
         f"spec: {{task: {{params: {{part: {part}}}}}, agent: {{name: {agent}}}, "
         f"train: {{seed: {seed}, env_steps: 200}}, eval: {{episodes: 10}}}}\n"
-        "source: specs/point.yaml\n")
+        f"source: specs/{source}.yaml\n")
     rundir.write_metrics(folder, [{"env_steps": n, "success_rate": s, "mean_length": m,
                                    "mean_return": r}
                                   for n, s, m, r in zip(steps, success, length,
@@ -131,3 +132,73 @@ def test_the_guards_count_each_folders_flagged_episodes_and_dash_what_a_csv_lack
                         "evaluation episodes | out of reach | diverged |")
     assert lines[2:] == [f"| {tmp_path / 'old'} | point | 1 | 50 | – | 0 | 20 | – | 0 |",
                          f"| {tmp_path / 'solid'} | point | 2 | 180 | 6 | 0 | 40 | 4 | 2 |"]
+
+
+REFERENCE_CSV = """spec,controller,metric,mean,std,episodes
+balance,memoryless,mean_return,240.0,5.0,20
+swingup,memoryless,mean_return,67.4,6.0,20
+swingup,zero force,mean_return,0.0,0.0,20
+swingup,memoryless,success_rate,0.0,0.0,20
+"""
+
+
+def two_tasks(folder: Path) -> Path:
+    """RSAC on a balance and a swing-up spec, and a reference CSV for both."""
+    for source, swing in (("balance", "False"), ("swingup", "True")):
+        exported(folder / source, "rsac", 0, swing, [0, 100, 200], [0.0] * 3, [250.0] * 3,
+                 [10.0, 100.0, 200.0], source=source)
+    csv = folder / "reference.csv"
+    csv.write_text(REFERENCE_CSV)
+    return csv
+
+
+def test_a_reference_controller_is_a_row_in_the_column_of_its_spec(tmp_path, capsys):
+    csv = two_tasks(tmp_path)
+    assert main(["table", "--by", "task.params.part", "--metric", "mean_return", "--reference",
+                 str(csv), str(tmp_path / "balance"), str(tmp_path / "swingup")]) == 0
+    assert capsys.readouterr().out.splitlines() == [
+        "| agent | part=False | part=True |", "|---|---|---|",
+        "| rsac | 103.3 ± 0.0 (end 200.0, 1 seed) | 103.3 ± 0.0 (end 200.0, 1 seed) |",
+        "| memoryless | 240.0 ± 5.0 (20 episodes) | 67.4 ± 6.0 (20 episodes) |",
+        "| zero force | – | 0.0 ± 0.0 (20 episodes) |"]
+
+
+def test_a_reference_that_fills_no_column_is_refused(tmp_path, capsys):
+    """Both specs' runs in one column (no --by key tells them apart): a reference there would
+    be the level of one spec shown for another's runs, so it is an error, not a guess."""
+    csv = two_tasks(tmp_path)
+    assert main(["table", "--by", "agent.name", "--metric", "mean_return", "--reference",
+                 str(csv), str(tmp_path)]) == 2
+    assert "no reference falls in one column" in capsys.readouterr().err
+
+
+def test_a_reference_without_a_row_for_the_plotted_specs_is_refused(tmp_path, capsys):
+    csv = two_tasks(tmp_path)
+    (tmp_path / "other.csv").write_text("spec,controller,metric,mean,std,episodes\n"
+                                        "hexagon,memoryless,mean_return,1.0,0.0,3\n")
+    assert main(["plot", "--metric", "mean_return", "--reference", str(tmp_path / "other.csv"),
+                 str(tmp_path / "balance"), "-o", str(tmp_path / "fig.png")]) == 2
+    err = capsys.readouterr().err
+    assert "other.csv: no row for metric mean_return and spec balance" in err
+    assert main(["plot", "--metric", "mean_return", "--reference", str(csv),
+                 str(tmp_path / "balance"), str(tmp_path / "swingup"),
+                 "-o", str(tmp_path / "fig.png")]) == 0
+    assert (tmp_path / "fig.png").stat().st_size > 0
+
+
+def test_a_malformed_reference_csv_is_one_line_naming_its_line_and_field(tmp_path, capsys):
+    two_tasks(tmp_path)
+    bad = tmp_path / "bad.csv"
+    for text, expected in (
+            ("spec,controller,metric,mean,std\n", "missing column(s) episodes"),
+            ("spec,controller,metric,mean,std,episodes\nbalance,m,mean_return,high,1,3\n",
+             "line 2, field mean: expected a float, got 'high'"),
+            ("spec,controller,metric,mean,std,episodes\nbalance,m,mean_return,1,-1,3\n",
+             "line 2, field std: expected a finite non-negative number, got '-1'")):
+        bad.write_text(text)
+        assert main(["table", "--by", "task.params.part", "--metric", "mean_return",
+                     "--reference", str(bad), str(tmp_path / "balance")]) == 2
+        err = capsys.readouterr().err.strip()
+        assert expected in err and len(err.splitlines()) == 1 and "bad.csv" in err
+    assert main(["table", "--reference", str(bad), str(tmp_path / "balance")]) == 2
+    assert "--reference: goes with --by" in capsys.readouterr().err
