@@ -22,7 +22,6 @@ the agents.
 from __future__ import annotations
 
 import argparse
-import csv
 import datetime
 import itertools
 import platform
@@ -32,7 +31,6 @@ import numpy as np
 import report
 
 from symrl.episodes import rollout
-from symrl.references import FIELDS
 from symrl.spec import build_task, load_spec
 
 SPECS = ("cartpole_balance_Z2", "cartpole_swingup_Z2")
@@ -82,7 +80,7 @@ def main() -> None:
              "| spec | best (k_x, k_s, k_cs) | its return on the grid's episodes | on fresh episodes, "
              "mean ± std | zero force on fresh episodes | on the grid's edge |",
              "|---|---|---:|---:|---:|---|"]
-    references: list[tuple[str, str, list[float]]] = []
+    references: list[tuple[str, str, str, list[float]]] = []
     for name in SPECS:
         task = build_task(load_spec(name))
         scores = {g: mean_return(task, g, args.n, 1000) for g in itertools.product(*GRID.values())}
@@ -92,21 +90,11 @@ def main() -> None:
         lines.append(f"| {name} | {best} | {scores[best]:.1f} | {np.mean(fresh):.1f} ± "
                      f"{np.std(fresh):.1f} | {np.mean(idle):.1f} | {on_edge(best)} |")
         print(lines[-1], flush=True)
-        references += [(name, f"memoryless controller, best of {size}", fresh),
-                       (name, "zero force", idle)]
+        references += [(name, f"memoryless controller, best of {size}", "mean_return", fresh),
+                       (name, "zero force", "mean_return", idle)]
     lines += ["", f"Wall time {time.perf_counter() - t0:.0f} s."]
     report.write(args.out, lines)
-    write_references(args.csv, references)
-
-
-def write_references(path: str, rows: list[tuple[str, str, list[float]]]) -> None:
-    """The reference CSV: each controller's fresh returns as mean, std and episodes."""
-    with open(path, "w", newline="") as f:
-        out = csv.writer(f)
-        out.writerow(FIELDS)
-        for spec, controller, returns in rows:
-            out.writerow([spec, controller, "mean_return", f"{np.mean(returns):.3f}",
-                          f"{np.std(returns):.3f}", len(returns)])
+    report.write_references(args.csv, references)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,12 @@ an agent to keep off the plate). Each grid tries its presses as positions (`pres
 force-limited to 30 % and 60 % of that threshold.
 
     python benchmarks/hidden_search.py grid -n 40
-    python benchmarks/hidden_search.py all -n 100 --select 40 --out benchmarks/results/hidden_search.md
+    python benchmarks/hidden_search.py all -n 100 --select 40 --out benchmarks/results/hidden_search.md \
+        --csv benchmarks/results/hidden_search.csv
+
+With `--csv`, every strategy's best and the memoryless controller on the square's fresh
+episodes are written as a reference CSV for `square_FxyR4_hidden` (the same task), which
+`symrl plot --reference` draws beside the agents' learning curves.
 """
 
 from __future__ import annotations
@@ -55,6 +60,7 @@ MEMORYLESS = {"square": Controller(0.7, 0.002, -0.5), "round": Controller(0.7, 0
               "hexagon": Controller(0.2, 0.002, -0.5), "triangle": Controller(0.7, 0.004, -0.25),
               "pentagon": Controller(0.2, 0.002, -0.25)}
 SELECT_SEED, SCORE_SEED = 1000, 9000
+REFERENCE_SPEC = {"square": "square_FxyR4_hidden"}   # the shapes a shipped spec runs hidden
 TITLE = "A search that reads only what the robot reads, on the hidden hole"
 Policy = Callable[[object], np.ndarray]
 
@@ -75,6 +81,10 @@ class Score:
     @property
     def mean_return(self) -> float:
         return float(np.mean(self.returns))
+
+    def success_values(self) -> list[float]:
+        """Each episode's success as 1 or 0: a reference row's mean and std over episodes."""
+        return [1.0] * self.successes + [0.0] * (self.n - self.successes)
 
     def cell(self) -> str:
         ok = self.success_lengths
@@ -140,18 +150,25 @@ def label(params: SearchParams) -> str:
     return f"{params.strategy} ({choices})"
 
 
-def shapes_table(best: list[SearchParams], n: int) -> list[str]:
+def shapes_table(best: list[SearchParams], n: int
+                 ) -> tuple[list[str], list[tuple[str, str, str, list[float]]]]:
+    """The table's rows, and its cells on the shapes of REFERENCE_SPEC as reference rows."""
     rows = [f"| demonstrator | {' | '.join(SHAPES)} |", "|---|" + "---|" * len(SHAPES)]
+    references = []
+
+    def add(name: str, scores: list[Score]) -> None:
+        rows.append(f"| {name} | {' | '.join(score.cell() for score in scores)} |")
+        print(rows[-1], flush=True)
+        references.extend((REFERENCE_SPEC[shape], name, "success_rate", score.success_values())
+                          for shape, score in zip(SHAPES, scores) if shape in REFERENCE_SPEC)
+
     for params in best:
         choices = {key: getattr(params, key) for key in ("strategy", *GRIDS[params.strategy])}
-        cells = [search(config_for(shape), searcher_params(shape, **choices), n, SCORE_SEED).cell()
-                 for shape in SHAPES]
-        rows.append(f"| {label(params)} | {' | '.join(cells)} |")
-        print(rows[-1], flush=True)
-    cells = [memoryless(config_for(shape), MEMORYLESS[shape], n, SCORE_SEED).cell() for shape in SHAPES]
-    rows.append(f"| best memoryless controller (pomdp.md's choice per shape) | {' | '.join(cells)} |")
-    print(rows[-1], flush=True)
-    return rows
+        add(label(params), [search(config_for(shape), searcher_params(shape, **choices), n,
+                                   SCORE_SEED) for shape in SHAPES])
+    add("best memoryless controller (pomdp.md's choice per shape)",
+        [memoryless(config_for(shape), MEMORYLESS[shape], n, SCORE_SEED) for shape in SHAPES])
+    return rows, references
 
 
 def main() -> None:
@@ -160,6 +177,7 @@ def main() -> None:
     parser.add_argument("-n", type=int, default=100, help="episodes per shape for the best of each grid")
     parser.add_argument("--select", type=int, default=40, help="episodes per grid point (square)")
     parser.add_argument("--out", default=None)
+    parser.add_argument("--csv", default=None, help="with all: the reference CSV to write")
     args = parser.parse_args()
     t0 = time.perf_counter()
     lines = [f"Command: `python benchmarks/hidden_search.py {' '.join(sys.argv[1:])}`  ",
@@ -172,10 +190,13 @@ def main() -> None:
         lines += [f"### {strategy}: the grid on the square, {args.select if args.what == 'all' else args.n} "
                   f"episodes (seeds {SELECT_SEED} on)", "", *rows, ""]
     if args.what == "all":
+        table, references = shapes_table(best, args.n)
         lines += [f"### Each strategy's best on every shape, {args.n} fresh episodes (seeds {SCORE_SEED} on)",
                   "", "Each cell: successes, mean episode length (200 where it failed); the "
                   "successful episodes' mean length ± std; the mean return.", "",
-                  *shapes_table(best, args.n), ""]
+                  *table, ""]
+        if args.csv:
+            report.write_references(args.csv, references)
     lines.append(f"Wall time {time.perf_counter() - t0:.0f} s.")
     print("\n".join(lines))
     if args.out:   # earlier sittings stay below, each under its own heading

@@ -1,9 +1,16 @@
-"""What the benchmark reports share: naming the CPU they ran on, and writing the table out."""
+"""What the benchmark reports share: naming the CPU they ran on, and writing the table out
+(and a reference CSV, for `symrl plot --reference` and `symrl table --reference`)."""
 
 from __future__ import annotations
 
+import csv
 import platform
 from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from symrl.references import FIELDS
 
 
 VECTOR_EXTENSIONS = (("avx2", "AVX2"), ("avx512f", "AVX-512"), ("amx_tile", "AMX"))
@@ -60,3 +67,16 @@ def write(path: str | Path | None, lines: list[str]) -> None:
     if path:
         Path(path).write_text("\n".join(lines) + "\n")
         print(path)
+
+
+def write_references(path: str | Path, rows: Sequence[tuple[str, str, str, Sequence[float]]]
+                     ) -> None:
+    """A reference CSV: each (spec, controller, metric, per-episode values) as mean, std and
+    episodes, the baseline levels that symrl draws beside the agents."""
+    with open(path, "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(FIELDS)
+        for spec, controller, metric, values in rows:
+            out.writerow([spec, controller, metric, f"{np.mean(values):.3f}",
+                          f"{np.std(values):.3f}", len(values)])
+    print(path)

@@ -41,3 +41,15 @@ def test_a_new_sitting_goes_above_the_older_ones_and_keeps_them(tmp_path, capsys
     assert path.read_text() == ("# Speed\n\nEvery sitting names its CPU.\n\n## second sitting\n\n"
                                 "| 2 |\n\n## first sitting\n\n| 1 |\n")
     assert capsys.readouterr().out.split() == [str(path), str(path)]
+
+
+def test_a_benchmarks_reference_csv_reads_back_as_its_per_episode_mean_and_std(tmp_path):
+    """What a benchmark writes for `symrl plot --reference` is what symrl reads: the mean and
+    std over episodes, and how many."""
+    from symrl import references
+    path = tmp_path / "reference.csv"
+    report.write_references(path, [("square_FxyR4_hidden", "spiral (press_n 7.5)",
+                                    "success_rate", [1.0, 1.0, 1.0, 0.0])])
+    (row,) = references.read(path)
+    assert row == references.Reference("square_FxyR4_hidden", "spiral (press_n 7.5)",
+                                       "success_rate", 0.75, 0.433, 4)
