@@ -20,6 +20,8 @@ ABSENT = "–"              # the value shown for a field that a run's record la
 METRICS = {"success_rate": "evaluation success rate", "mean_return": "evaluation return",
            "mean_length": "evaluation episode length"}
 Curve = tuple[np.ndarray, np.ndarray, np.ndarray, int]   # env steps, mean, std, seeds
+# a reference level's grey and line style, in turn: apart from the agents' coloured curves
+REFERENCE_STYLES = (("0.15", "--"), ("0.35", ":"), ("0.25", "-."), ("0.5", (0, (5, 1, 1, 1))))
 
 
 def expand_run_dirs(paths: Sequence[str]) -> list[Path]:
@@ -155,7 +157,8 @@ def plot(runs: Sequence[Path], out: Path, title: str | None = None,
          references: Sequence[Path] = ()) -> Path:
     """The panels of `panels` side by side (mean ± std over seeds), as the paper's Fig. 5;
     `title` goes over the whole figure.  Each row of the `references` CSVs for a panel's spec
-    is a dashed level with its ± std band: a baseline controller beside the agents."""
+    is a dashed level with its standard error's band (the std over episodes would bury the curves
+of a success rate, whose episodes are 0 or 1): a baseline controller beside the agents."""
     _check_metric(metric)
     import matplotlib
     matplotlib.use("Agg")
@@ -174,20 +177,25 @@ def plot(runs: Sequence[Path], out: Path, title: str | None = None,
                 else (mean - std, mean + std)
             ax.fill_between(x, low, high, alpha=0.2)
         for k, ref in enumerate(r for r in levels if one_panel or r.spec == panel):
-            shade = f"{0.15 + 0.25 * (k % 3):.2f}"
+            shade, style = REFERENCE_STYLES[k % len(REFERENCE_STYLES)]
             name = f"{ref.spec}: {ref.label()}" if one_panel else ref.label()
-            ax.axhline(ref.mean, color=shade, ls=("--", ":", "-.")[k % 3], lw=1.2, label=name)
-            ax.axhspan(ref.mean - ref.std, ref.mean + ref.std, color=shade, alpha=0.08, lw=0)
+            ax.axhline(ref.mean, color=shade, ls=style, lw=1.2, label=name)
+            error = ref.std / np.sqrt(ref.episodes)
+            ax.axhspan(ref.mean - error, ref.mean + error, color=shade, alpha=0.12, lw=0)
         ax.set(title=panel, xlabel="environment steps (phase 2)", ylabel=METRICS[metric])
         if bounded:
             ax.set_ylim(-0.02, 1.02)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+        if not levels:
+            ax.legend(fontsize=8)
     if title:
         fig.suptitle(title, fontsize=11)
     fig.tight_layout()
+    for ax in axes[0] if levels else ():   # a benchmark's controllers have long names: the
+        ax.legend(fontsize=7, loc="upper left",   # legend goes below the x label, after the
+                  bbox_to_anchor=(0.0, -0.2))     # layout, and the saved figure grows to hold it
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=120)
+    fig.savefig(out, dpi=120, bbox_inches="tight" if levels else None)
     plt.close(fig)
     return out
 
