@@ -64,13 +64,19 @@ def skipped_csvs(paths: Sequence[str]) -> list[str]:
     return lines
 
 
+def _spec_name(record: dict) -> str:
+    """The stem of the spec file a run's spec.yaml record came from: what a panel, a table row
+    and a reference CSV name it by."""
+    return Path(record.get("source", "run")).stem
+
+
 def _labels(records: Sequence[dict]) -> list[tuple[str, str]]:
     """(spec file stem, agent) of each run's spec.yaml record.  Runs of one spec and agent whose
     resolved specs differ other than in the seed (a `--set` override) are different curves: the
     agent's name then carries the differing fields, e.g. sac_state [task.params.force_penalty=0].
     A field that a record lacks (a run made before the field existed) shows as "–": its value
     is unknown, so such runs are kept apart rather than pooled."""
-    labels = [(Path(r.get("source", "run")).stem, r["spec"]["agent"]["name"]) for r in records]
+    labels = [(_spec_name(r), r["spec"]["agent"]["name"]) for r in records]
     flat = [_leaves(r["spec"]) for r in records]
     groups = defaultdict(list)
     for i, key in enumerate(labels):
@@ -157,8 +163,9 @@ def plot(runs: Sequence[Path], out: Path, title: str | None = None,
          references: Sequence[Path] = ()) -> Path:
     """The panels of `panels` side by side (mean ± std over seeds), as the paper's Fig. 5;
     `title` goes over the whole figure.  Each row of the `references` CSVs for a panel's spec
-    is a dashed level with its standard error's band (the std over episodes would bury the curves
-of a success rate, whose episodes are 0 or 1): a baseline controller beside the agents."""
+    is a dashed level with its standard error's band (the std over episodes would bury the
+    curves of a success rate, whose episodes are 0 or 1): a baseline controller beside the
+    agents."""
     _check_metric(metric)
     import matplotlib
     matplotlib.use("Agg")
@@ -286,7 +293,7 @@ def variant_table(runs: Sequence[Path], keys: Sequence[str], budget: int | None 
         flat = _leaves(record["spec"])
         variant = tuple(str(flat.get(key, ABSENT)) for key in keys)
         cells[record["spec"]["agent"]["name"], variant].append(rows)
-        specs_in[variant].add(Path(record.get("source", "run")).stem)
+        specs_in[variant].add(_spec_name(record))
     agents = sorted({agent for agent, _ in cells})
     variants = sorted({variant for _, variant in cells})
     names = [", ".join(f"{key.rsplit('.', 1)[-1]}={value}" for key, value in zip(keys, variant))
@@ -343,9 +350,10 @@ def evaluation_table(runs: Sequence[Path], budget: int | None = None,
                      metric: str = "success_rate") -> list[str]:
     """One markdown row per run, one column per evaluation: its success rate (or other
     `metric`), then the mean over all evaluations.  It shows what a summary hides: when a run
-    first learned, its best, whether it held what it learned.  A run is named by its path below the runs' common folder; a column
-    by the fewest env steps at which a run made that evaluation (evaluations come at the first
-    episode end past each multiple of the interval)."""
+    first learned, its best, whether it held what it learned.  A run is named by its path below
+    the runs' common folder; a column by the fewest env steps at which a run made that
+    evaluation (evaluations come at the first episode end past each multiple of the
+    interval)."""
     _check_metric(metric)
     read = read_runs(runs, budget)
     common = Path(os.path.commonpath([run.parent for run in runs]))

@@ -145,7 +145,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
     from symrl.analysis import plot
     print(plot(_results(args.runs), Path(args.out), title=args.title, metric=args.metric,
                one_panel=args.one_panel, budget=args.budget,
-               references=[Path(r) for r in args.reference or ()]))
+               references=args.reference or ()))
     return 0
 
 
@@ -165,7 +165,7 @@ def cmd_table(args: argparse.Namespace) -> int:
     runs = _results(args.runs)
     if args.by:
         lines = variant_table(runs, args.by, args.budget, args.length, metric,
-                              [Path(r) for r in args.reference or ()])
+                              args.reference or ())
     elif args.evals:
         lines = evaluation_table(runs, args.budget, metric)
     elif args.guards:
@@ -295,7 +295,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="every spec and agent on one plot, for an ablation across specs")
     pl.add_argument("--metric", default="success_rate",
                     help="success_rate (default), mean_return or mean_length")
-    pl.add_argument("--reference", action="append", metavar="CSV",
+    pl.add_argument("--reference", action="append", type=Path, metavar="CSV",
                     help=REFERENCE_HELP + ": a dashed level on its spec's panel")
     tb = sub.add_parser("table", help="converged episode length vs demos (the paper's Table II)",
                         description="Mean episode length over the last evaluations, beside the demos', "
@@ -323,7 +323,7 @@ def build_parser() -> argparse.ArgumentParser:
     tb.add_argument("--metric", help="with --by or --evals: what a cell shows, success_rate "
                                      "(default), mean_return (a task without a success "
                                      "criterion, as cart-pole) or mean_length")
-    tb.add_argument("--reference", action="append", metavar="CSV",
+    tb.add_argument("--reference", action="append", type=Path, metavar="CSV",
                     help="with --by: " + REFERENCE_HELP + ": a row after the agents")
     tb.add_argument("--phase1", action="store_true",
                     help="with --seeds: two more columns, phase 1's updates and its wall time")
